@@ -1,17 +1,19 @@
 //! Particle swarm optimisation on the same per-tick problem, the paper's reference solver.
 //!
 //! It follows MATLAB's `particleswarm` (the paper's tool) with its defaults: swarm
-//! min(100, 10·nvars), at most 200·nvars iterations, inertia adaptive in [0.1, 1.1], self and
-//! social weights 1.49, random neighbourhoods of at least a quarter of the swarm, and a stop
-//! when the best value has improved by less than 1e-6 (relative, floored at 1) over the last
-//! 20 iterations. Two changes make it fit this problem: every particle is projected with
-//! P_Ω after each move (velocity components the projection cut are zeroed, as MATLAB does at
-//! its bounds), and particle 0 starts at the current state (a warm start), so the result is
-//! never worse than standing still. The initial swarm is drawn around Θ_k within one tick's
-//! reach (joints θ_k ± v_max·Ts, clipped to the tick's bounds; the cart's one-tick reach),
-//! where MATLAB would draw it within the bounds: drawn over the whole joint range, almost
-//! every particle starts metres from the target and the stall rule ends the tick before the
-//! swarm has come back.
+//! min(100, 10·nvars), at most 200·nvars iterations, inertia adaptive in [0.1, 1.1] starting
+//! at 1.1, self and social weights 1.49, random neighbourhoods of at least a quarter of the
+//! swarm, and a stop once more than 20 iterations have run and the best value has improved by
+//! at most 1e-6 (relative, floored at 1) over the last 20.
+//!
+//! MATLAB's bounds [lb, ub] are the search box: the swarm is drawn in it, every move is
+//! clamped into it and the velocity entries the clamp cut are zeroed. Here the box is one
+//! tick's reach around Θ_k, intersected with the tick's feasible joint box: joints
+//! θ_k ± v_max·Ts (the whole joint range would let a swarm whose inertia stays at 1.1 drift
+//! to the limits: without this clamp the same g came out after 10 and after 300 iterations),
+//! the cart its one-tick reach. After the clamp every particle is projected with P_Ω, so
+//! each is a state the robot can reach; particle 0 starts at Θ_k (a warm start), so a tick
+//! never ends worse than standing still.
 //!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
@@ -304,48 +306,55 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 let m = dim - 3;
                 // Entry by entry through the fields (not `get`/`set`, whose index match sits
                 // in the innermost loop), drawing (u1, u2) per entry in the order of Θ.
-                let mut update = |x: &mut f64, v: &mut f64, own: f64, social: f64| {
-                    let u1 = self.rng.random::<f64>();
-                    let u2 = self.rng.random::<f64>();
-                    *v = inertia * *v + c_self * u1 * (own - *x) + c_social * u2 * (social - *x);
-                    *x += *v;
-                };
-                update(&mut x.cart.x, &mut v.cart.x, own.cart.x, social.cart.x);
-                update(&mut x.cart.y, &mut v.cart.y, own.cart.y, social.cart.y);
+                // MATLAB's bounds: each move is clamped into the search box and the velocity
+                // of an entry the box cut is zeroed; P_Ω then makes the particle reachable.
+                let mut update =
+                    |x: &mut f64, v: &mut f64, own: f64, social: f64, lo: f64, hi: f64| {
+                        let u1 = self.rng.random::<f64>();
+                        let u2 = self.rng.random::<f64>();
+                        *v =
+                            inertia * *v + c_self * u1 * (own - *x) + c_social * u2 * (social - *x);
+                        let moved = *x + *v;
+                        if moved < lo || moved > hi {
+                            *x = moved.clamp(lo, hi);
+                            *v = 0.0;
+                        } else {
+                            *x = moved;
+                        }
+                    };
+                update(
+                    &mut x.cart.x,
+                    &mut v.cart.x,
+                    own.cart.x,
+                    social.cart.x,
+                    lo.cart.x,
+                    hi.cart.x,
+                );
+                update(
+                    &mut x.cart.y,
+                    &mut v.cart.y,
+                    own.cart.y,
+                    social.cart.y,
+                    lo.cart.y,
+                    hi.cart.y,
+                );
                 update(
                     &mut x.cart.psi,
                     &mut v.cart.psi,
                     own.cart.psi,
                     social.cart.psi,
+                    lo.cart.psi,
+                    hi.cart.psi,
                 );
-                for (((xq, vq), oq), sq) in x.q[..m]
+                for (((xq, vq), (oq, sq)), (lq, hq)) in x.q[..m]
                     .iter_mut()
                     .zip(&mut v.q[..m])
-                    .zip(&own.q[..m])
-                    .zip(&social.q[..m])
+                    .zip(own.q[..m].iter().zip(&social.q[..m]))
+                    .zip(lo.q[..m].iter().zip(&hi.q[..m]))
                 {
-                    update(xq, vq, *oq, *sq);
+                    update(xq, vq, *oq, *sq, *lq, *hq);
                 }
-                let moved = x;
                 let wheels = set.project(&mut x);
-                // MATLAB zeroes the velocity of entries its bounds cut; here the projection.
-                for (v, (a, b)) in [&mut v.cart.x, &mut v.cart.y, &mut v.cart.psi]
-                    .into_iter()
-                    .zip([
-                        (x.cart.x, moved.cart.x),
-                        (x.cart.y, moved.cart.y),
-                        (x.cart.psi, moved.cart.psi),
-                    ])
-                {
-                    if a != b {
-                        *v = 0.0;
-                    }
-                }
-                for ((vq, a), b) in v.q[..m].iter_mut().zip(&x.q[..m]).zip(&moved.q[..m]) {
-                    if a != b {
-                        *vq = 0.0;
-                    }
-                }
                 self.value[p] = problem.objective(target, &x);
                 self.wheels[p] = wheels;
                 evaluations += 1;
@@ -386,8 +395,9 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
 
             let k = iterations as usize;
             history[k % MAX_STALL_WINDOW] = g_best;
-            if k >= window {
-                let old = history[(k - window) % MAX_STALL_WINDOW];
+            // MATLAB's `iteration > MaxStallIterations`, over the window of the last W bests.
+            if k > window {
+                let old = history[(k + 1 - window) % MAX_STALL_WINDOW];
                 let change = (old - g_best) / g_best.abs().max(1.0);
                 if change < self.params.function_tolerance {
                     break;
