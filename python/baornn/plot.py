@@ -205,7 +205,7 @@ def _g_label(label, runs):
 
 
 def tracking_error(run, title=None):
-    """Error components e = x_r − F(Θ) and the objective g = ‖e‖ (log scale)."""
+    """Error components e = F(Θ) − x_r (eq. 21) and the objective g = ‖e‖ (log scale)."""
     fig = Figure(figsize=(9, 6), layout="constrained")
     ax_e, ax_g = fig.subplots(2, 1, sharex=True)
     for k in range(3):

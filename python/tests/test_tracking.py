@@ -87,7 +87,7 @@ def test_python_step_loop_equals_track(robot, paths, kw, preset):
     np.testing.assert_array_equal(np.array([s.tip for s in steps]), run.tip)
     np.testing.assert_array_equal(run.t, (np.arange(80) + 1) * ts)
     np.testing.assert_array_equal(run.reference, traj(run.t))
-    np.testing.assert_array_equal(run.error, run.reference - run.tip)
+    np.testing.assert_array_equal(run.error, run.tip - run.reference)
     # reset() replays the same run.
     ctl.reset()
     np.testing.assert_array_equal(ctl.state, robot.home())

@@ -27,7 +27,7 @@ pub struct TickRecord<const N: usize> {
     pub tip: Vector3<f64>,
     /// x_r(t_{k+1}), world, metres.
     pub reference: Vector3<f64>,
-    /// e = x_r − F(Θ_{k+1}) (eq. 21), metres.
+    /// e = F(Θ_{k+1}) − x_r (eq. 21), metres.
     pub error: Vector3<f64>,
     /// g = ‖e‖, metres.
     pub objective: f64,
@@ -109,7 +109,7 @@ where
         let out = solver.tick(problem, &state, &reference)?;
         state = out.state;
         let tip = problem.robot().forward(&state);
-        let error = reference - tip;
+        let error = tip - reference;
         let record = TickRecord {
             tick: k,
             t,

@@ -241,16 +241,18 @@ impl Rhodonea {
         })
     }
 
-    /// The paper experiment's rhodonea (chosen): centre (1.0, 0, 1.0) m, σ = 0.3 m, four
-    /// petals (k = 2), horizontal, angle 2πt/20 (2.9 m a lap).
+    /// The paper's rhodonea, x_r(t) = D + [σ cos(2t) cos t, 0, σ cos(2t) sin t]ᵀ: four petals
+    /// in the vertical x–z plane, the angle t itself (radians = seconds). The formula and its
+    /// plane are the paper's; D = (1.0, 0, 1.0) m and σ = 0.1 m are chosen (the paper's
+    /// numbers are lost), giving about 3.1 m of path in 20 s like the other two paths.
     pub fn paper() -> Self {
         Self {
             center: Vector3::new(1.0, 0.0, 1.0),
             a: Vector3::x(),
-            b: Vector3::y(),
-            sigma: 0.3,
+            b: Vector3::z(),
+            sigma: 0.1,
             k: 2.0,
-            period: Some(20.0),
+            period: None,
         }
     }
 }

@@ -53,30 +53,39 @@ fn rectangle_is_at_its_corners_at_corner_times() {
 }
 
 #[test]
-fn rhodonea_has_four_petals_of_length_sigma() {
+fn rhodonea_paper_preset_is_the_papers_formula() {
     let r = Rhodonea::paper();
+    let d = Vector3::new(1.0, 0.0, 1.0);
+    let sigma = 0.1;
     let mut max_r: f64 = 0.0;
+    let n = 20_000;
+    for i in 0..=n {
+        let t = 20.0 * i as f64 / n as f64;
+        // x_r(t) − D = σ cos(2t) (cos t, 0, sin t), with the angle t in radians.
+        let expected = d + Vector3::new(t.cos(), 0.0, t.sin()) * sigma * (2.0 * t).cos();
+        let p = r.position(t);
+        assert!(
+            (p - expected).norm() < 1e-12,
+            "t = {t}: {p:?} vs {expected:?}"
+        );
+        max_r = max_r.max((p - d).norm());
+    }
+    assert!((max_r - sigma).abs() < 1e-6);
+    // About 3.1 m of path in 20 s, like the circle and the rectangle.
+    let len = path_length(&r, 20.0);
+    assert!((len - 3.1).abs() < 0.05, "length {len}");
+    // With a period the angle is 2πt/T: a whole four-petal rose in T seconds.
+    let timed = Rhodonea::new(d, 0.3, 2.0, Some(20.0), Vector3::x(), Vector3::y()).unwrap();
     let mut through_centre = 0;
-    let n = 4000;
-    for i in 0..n {
-        let p = r.position(20.0 * i as f64 / n as f64);
-        let d = (p - r.center).norm();
-        max_r = max_r.max(d);
-        if d < 1e-9 {
+    for i in 0..4000 {
+        let p = timed.position(20.0 * i as f64 / 4000.0);
+        assert!((p.z - 1.0).abs() < 1e-12);
+        if (p - d).norm() < 1e-9 {
             through_centre += 1;
         }
-        assert!((p.z - 1.0).abs() < 1e-12);
     }
-    assert!((max_r - 0.3).abs() < 1e-9);
-    // cos(2φ) = 0 four times a lap, at φ = π/4 + kπ/2, i.e. t = 2.5, 7.5, 12.5, 17.5 s.
+    // cos(2φ) = 0 four times a lap, at t = 2.5, 7.5, 12.5, 17.5 s.
     assert_eq!(through_centre, 4);
-    let len = path_length(&r, 20.0);
-    assert!((len - 2.906).abs() < 0.01, "length {len}");
-    // Without a period the angle is t itself.
-    let raw = Rhodonea::new(r.center, 0.3, 2.0, None, Vector3::x(), Vector3::y()).unwrap();
-    let t = 1.234_f64;
-    let expected = r.center + Vector3::new(t.cos(), t.sin(), 0.0) * 0.3 * (2.0 * t).cos();
-    assert!((raw.position(t) - expected).norm() < 1e-12);
 }
 
 #[test]

@@ -381,7 +381,7 @@ impl PyRun {
         self.vec3_column(py, |r| r.reference)
     }
 
-    /// Tracking errors e = x_r − F(Θ) (n, 3), metres.
+    /// Tracking errors e = F(Θ) − x_r (eq. 21), (n, 3), metres.
     #[getter]
     fn error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         self.vec3_column(py, |r| r.error)
