@@ -36,11 +36,12 @@ impl KRobot {
         assert_eq!(chain.dof(), 7, "base -> iiwa_link_ee has the 7 arm joints");
         let root = chain.iter().next().expect("a root node").clone();
         // The comparison holds only for an arm mounted at the reference point without yaw.
-        assert_eq!(robot.cart().mount, Default::default());
+        let cart = robot.cart().expect("the built-in iiwa14 stands on a cart");
+        assert_eq!(cart.mount, Default::default());
         Self {
             chain,
             root,
-            mount_height: robot.cart().mount_height,
+            mount_height: cart.mount_height,
         }
     }
 

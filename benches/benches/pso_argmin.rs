@@ -58,7 +58,7 @@ fn initial_box(problem: &TrackingProblem<7>, current: &RobotState<7>) -> (Vec<f6
     let set = problem.feasible_set(current);
     let mut lo = Vec::with_capacity(problem.dim());
     let mut hi = Vec::with_capacity(problem.dim());
-    for (i, r) in set.cart_reach().iter().enumerate() {
+    for (i, r) in set.base_reach().iter().enumerate() {
         lo.push(current.get(i) - r);
         hi.push(current.get(i) + r);
     }

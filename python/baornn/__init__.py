@@ -1,7 +1,7 @@
 """Real-time tracking control of redundant mobile manipulators.
 
-A serial arm (the KUKA iiwa14 built in, or any URDF chain) on a differential-drive cart
-tracks a reference path of its tip. Every control tick a solver picks the next state
+A serial arm (the KUKA iiwa14 built in, or any URDF chain) on a base (a differential-drive
+cart, a fixed base or an omnidirectional base) tracks a reference path of its tip. Every control tick a solver picks the next state
 Θ = [x, y, psi, q1..qm] minimising ‖x_ref − F(Θ)‖ under joint limits, wheel-speed limits
 and the nonholonomic constraint. The solvers (BAORNN, the beetle antennae olfactory RNN, and
 PSO as the reference) and the kinematics run in Rust (`baornn._baornn`); plotting
@@ -19,10 +19,14 @@ PSO as the reference) and the kinematics run in Rust (`baornn._baornn`); plottin
 from ._baornn import (
     CAPACITY,
     SOLVERS,
+    STATE_TOLERANCE,
     SWARM_CAPACITY,
     Controller,
     DiffDriveCart,
+    FixedBase,
+    MecanumWheels,
     MobileManipulator,
+    OmniBase,
     Run,
     StepResult,
     Trajectory,
@@ -35,10 +39,14 @@ from ._baornn import (
 __all__ = [
     "CAPACITY",
     "SOLVERS",
+    "STATE_TOLERANCE",
     "SWARM_CAPACITY",
     "Controller",
     "DiffDriveCart",
+    "FixedBase",
+    "MecanumWheels",
     "MobileManipulator",
+    "OmniBase",
     "Run",
     "StepResult",
     "Trajectory",

@@ -18,6 +18,8 @@ SWARM_CAPACITY: int
 """Most PSO particles (128)."""
 SOLVERS: list[str]
 """The names `solver=` accepts: "baornn", "pso", "dls"."""
+STATE_TOLERANCE: float
+"""How far (rad or m) a measured joint may be past its limit and still be accepted (clamped)."""
 
 class UrdfError(ValueError):
     """A robot description (URDF) that cannot be read: the message names the file, joint or
@@ -72,8 +74,46 @@ class DiffDriveCart:
     ) -> tuple[float, float, float]:
         """Pose after `dt` s with the wheel speeds held (exact arc)."""
 
+class FixedBase:
+    """A fixed base: the state's (x, y, psi) places the arm and never changes."""
+
+    def __init__(self) -> None: ...
+
+class MecanumWheels:
+    """Mecanum wheels at (±half_length, ±half_width) with a wheel-speed limit."""
+
+    def __init__(
+        self, wheel_radius: float, half_length: float, half_width: float, max_wheel_speed: float
+    ) -> None: ...
+    @property
+    def wheel_radius(self) -> float: ...
+    @property
+    def half_length(self) -> float: ...
+    @property
+    def half_width(self) -> float: ...
+    @property
+    def max_wheel_speed(self) -> float: ...
+
+class OmniBase:
+    """An omnidirectional base: body-velocity limits (m/s, m/s, rad/s) and optional mecanum
+    wheel limits; a tick commands the body velocity (vx, vy, omega)."""
+
+    def __init__(
+        self,
+        max_vx: float = 1.0,
+        max_vy: float = 1.0,
+        max_omega: float = 1.0,
+        mecanum: MecanumWheels | None = None,
+    ) -> None: ...
+    @property
+    def max_velocity(self) -> tuple[float, float, float]: ...
+    @property
+    def mecanum(self) -> MecanumWheels | None: ...
+
+Base = Union[DiffDriveCart, FixedBase, OmniBase]
+
 class MobileManipulator:
-    """A serial arm on a differential-drive cart; state Θ = [x, y, psi, q1..qm]."""
+    """A serial arm on a base (cart, fixed or omnidirectional); state Θ = [x, y, psi, q1..qm]."""
 
     @staticmethod
     def from_urdf(
@@ -81,9 +121,11 @@ class MobileManipulator:
         base_link: str,
         tip_link: str,
         cart: DiffDriveCart | None = None,
+        base: Base | None = None,
+        mount: ArrayLike | None = None,
     ) -> MobileManipulator:
-        """The chain `base_link` → `tip_link` of a URDF file or XML text, on `cart`.
-        Raises UrdfError."""
+        """The chain `base_link` → `tip_link` of a URDF file or XML text, on `cart` or on
+        `base` at `mount` (4×4). Raises UrdfError."""
     @property
     def dof(self) -> int: ...
     @property
@@ -99,7 +141,14 @@ class MobileManipulator:
     @property
     def max_velocity(self) -> FloatArray: ...
     @property
-    def cart(self) -> DiffDriveCart: ...
+    def cart(self) -> DiffDriveCart | None: ...
+    @property
+    def base(self) -> Base: ...
+    @property
+    def base_kind(self) -> Literal["diff_drive", "fixed", "omni"]: ...
+    @property
+    def mount(self) -> FloatArray:
+        """4×4 transform from the base frame to the arm's base."""
     def forward(self, state: ArrayLike) -> FloatArray:
         """World tip position (3,) of a state (m + 3,)."""
     def forward_pose(self, state: ArrayLike) -> FloatArray:
@@ -117,8 +166,10 @@ class MobileManipulator:
     def within_limits(self, state: ArrayLike, tol: float = 1e-12) -> bool: ...
     def _timed_forward(self, state: ArrayLike, n: int) -> float: ...
 
-def iiwa14(cart: DiffDriveCart | None = None) -> MobileManipulator:
-    """The KUKA LBR iiwa 14 R820 on `cart` (default cart if None)."""
+def iiwa14(
+    cart: DiffDriveCart | None = None, base: Base | None = None, mount: ArrayLike | None = None
+) -> MobileManipulator:
+    """The KUKA LBR iiwa 14 R820 on `cart` (default cart if None) or on `base` at `mount`."""
 
 class Trajectory:
     """A reference path x_r(t), world frame, metres."""
@@ -175,6 +226,8 @@ class StepResult:
     def iterations(self) -> int: ...
     @property
     def wheel_speeds(self) -> FloatArray: ...
+    @property
+    def base_command(self) -> FloatArray: ...
 
 class Controller:
     """A tracking controller (see the class docstring at run time for every parameter)."""
@@ -229,6 +282,8 @@ class Run:
     def objective(self) -> FloatArray: ...
     @property
     def wheel_speeds(self) -> FloatArray: ...
+    @property
+    def base_command(self) -> FloatArray: ...
     @property
     def evaluations(self) -> npt.NDArray[np.int64]: ...
     @property

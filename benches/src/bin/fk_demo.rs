@@ -39,7 +39,7 @@ fn main() {
     let tip = robot.forward(&home);
     println!(
         "iiwa14 on the default cart (L = {} m), all joints at 0:",
-        robot.cart().mount_height
+        robot.cart().map_or(0.0, |c| c.mount_height)
     );
     println!(
         "  world tip = [{}, {}, {}] m",

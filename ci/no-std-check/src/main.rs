@@ -13,26 +13,34 @@
 use core::hint::black_box;
 use core::panic::PanicInfo;
 
-use mm_kinematics::{iiwa14, CartPose, RobotState, WheelSpeeds};
+use mm_kinematics::{
+    iiwa14, iiwa14_chain, Base, CartPose, MobileManipulator, OmniBase, RigidTransform, RobotState,
+};
 
-/// Forward kinematics of the built-in robot and one cart tick, on inputs the optimiser cannot
-/// see through.
+/// Forward kinematics of the built-in robot and one tick of every base kind, on inputs the
+/// optimiser cannot see through.
 fn exercise() -> f64 {
     let robot = iiwa14::<7>();
     let mut state: RobotState<7> = black_box(robot.home());
     state.q = black_box([0.1, -0.4, 0.3, 1.2, -0.2, 0.5, 0.0]);
     let tip = robot.forward(&state);
-    let wheels = black_box(WheelSpeeds {
-        left: 2.0,
-        right: 3.0,
-    });
-    let pose = robot
-        .cart()
-        .integrate(black_box(CartPose::default()), wheels, 0.01);
-    let back = robot
-        .cart()
-        .wheel_speeds_between(CartPose::default(), pose, 0.01);
-    tip.x + tip.y + tip.z + pose.x + back.left
+    let mut total = tip.x + tip.y + tip.z;
+    let omni = OmniBase::new(1.0, 1.0, 1.0).map_or(Base::Fixed, Base::Omni);
+    for base in [*robot.base(), Base::Fixed, omni] {
+        let Ok(r) =
+            MobileManipulator::<7>::with_base(base, RigidTransform::IDENTITY, iiwa14_chain())
+        else {
+            return f64::NAN;
+        };
+        let (pose, _) = r.base().integrate(
+            black_box(CartPose::default()),
+            black_box([2.0, 3.0, 0.5]),
+            0.01,
+        );
+        let back = r.base().command_between(CartPose::default(), pose, 0.01);
+        total += pose.x + back.values().0[0] + r.forward(&state).z;
+    }
+    total
 }
 
 /// One tick of each solver on the paper's circle, from home.

@@ -88,7 +88,7 @@ fn main() {
     });
     let mut rng = <rand_xoshiro::Xoshiro256PlusPlus as rand::SeedableRng>::seed_from_u64(1);
     time("direction", n, |_| {
-        baornn_core::direction::random_unit_direction::<7, _>(&mut rng, 10).q[0]
+        baornn_core::direction::random_unit_direction::<7, _>(&mut rng, 10, true).q[0]
     });
     let mut solver = Baornn::new(BaornnParams::paper(), 1).unwrap();
     let target = nalgebra::Vector3::new(1.0, 0.0, 1.0);

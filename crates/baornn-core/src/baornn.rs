@@ -18,7 +18,7 @@
 //! then reaches about as far as a random walk of n steps of that size, √n·(δ/√n) = δ, rather
 //! than n·δ. See `BENCHMARKS.md` for the measurement behind the choice.
 
-use mm_kinematics::{RobotState, WheelSpeeds};
+use mm_kinematics::RobotState;
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -152,12 +152,13 @@ impl<const N: usize> Baornn<N> {
         check_tick_inputs(problem, current, target)?;
         let set = problem.feasible_set(current);
         let dim = problem.dim();
+        let base_moves = problem.robot().base().moves();
         let p = &self.params;
         let c1 = p.kappa * problem.ts() * p.iteration_scaling.factor(p.iterations);
         let budget = p.max_evaluations.unwrap_or(u32::MAX);
 
         let mut best = *current;
-        let mut wheels = WheelSpeeds::default();
+        let mut wheels = problem.robot().base().rest();
         let mut g = problem.objective(target, &best);
         let mut evaluations = 1u32;
         let mut iterations = 0u32;
@@ -168,7 +169,7 @@ impl<const N: usize> Baornn<N> {
                 StepRule::Linear => c1 * g,
             };
             let delta = p.c2 * lambda;
-            let b = random_unit_direction::<N, _>(&mut self.rng, dim);
+            let b = random_unit_direction::<N, _>(&mut self.rng, dim, base_moves);
 
             let mut left = axpy(&best, lambda, &b, dim);
             set.project(&mut left);
@@ -199,7 +200,7 @@ impl<const N: usize> Baornn<N> {
             objective: g,
             evaluations,
             iterations,
-            wheel_speeds: wheels,
+            base_command: wheels,
         })
     }
 }

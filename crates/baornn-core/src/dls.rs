@@ -1,27 +1,30 @@
 //! Damped least squares (DLS): the standard Jacobian method, on the same problem, constraints
 //! and projection as BAORNN and PSO, as a baseline.
 //!
-//! Variables of a tick: the joint increments Δθ (rad or m) and the wheel rotations over the
-//! tick ρ = φ̇·Ts (rad), so that both are angles and the damping weighs them alike. Their
-//! 3 × (m + 2) position Jacobian J = [J_θ | J_ρ] has wheel columns that only move the tip the
-//! ways the cart can, so h = 0 holds by construction. One iteration:
+//! Variables of a tick: the joint increments Δθ (rad or m) and the base command integrated over
+//! the tick ρ = u·Ts (for a cart the wheel rotations φ̇·Ts, rad, so that both are angles and
+//! the damping weighs them alike; for an omnidirectional base the body displacements; none for
+//! a fixed base). Their 3 × (m + b) position Jacobian J = [J_θ | J_ρ] has base columns that
+//! only move the tip the ways the base can (for a cart h = 0 holds by construction). One
+//! iteration:
 //!
 //! 1. e = x_r − F(Θ), its length capped at `max_error_step` (a far target would otherwise ask
 //!    for one enormous linear step);
 //! 2. y = (J·Jᵀ + μ²·I)⁻¹·e with a damping that grows only near singularities:
 //!    μ² = μ_min² + μ_max²·(1 − (σ_min/ε)²) when the smallest singular value σ_min < ε;
-//! 3. Δθ = J_θᵀ·y, Δρ = J_ρᵀ·y; the joints and wheel speeds are updated, the cart integrated
-//!    from Θ_k with the new wheel speeds, and the state projected with the same P_Ω;
-//! 4. a joint or wheel already on a bound whose step points outward is dropped from J and the
-//!    system solved again (an active set), and the step is then scaled as a whole so that it
-//!    stays within the tick's joint box and wheel limits: clipping entries one by one would
-//!    turn it off the descent direction, and the robot could stall far from the target;
+//! 3. Δθ = J_θᵀ·y, Δρ = J_ρᵀ·y; the joints and base command are updated, the base integrated
+//!    from Θ_k with the new command, and the state projected with the same P_Ω;
+//! 4. a joint or command entry already on a bound whose step points outward is dropped from J
+//!    and the system solved again (an active set), and the step is then scaled as a whole so
+//!    that it stays within the tick's joint box and command limits: clipping entries one by
+//!    one would turn it off the descent direction, and the robot could stall far from the
+//!    target;
 //! 5. the best state of the tick is kept.
 //!
 //! Fixed-size 3 × 3 algebra only: no heap, no_std. Each iteration costs one Jacobian pass and
 //! one forward-kinematics pass; both count as evaluations.
 
-use mm_kinematics::{RobotState, WheelSpeeds};
+use mm_kinematics::RobotState;
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::CoreError;
@@ -132,47 +135,48 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
         check_tick_inputs(problem, current, target)?;
         let p = &self.params;
         let robot = problem.robot();
-        let cart = robot.cart();
+        let base = robot.base();
         let ts = problem.ts();
         let m = robot.dof();
         let set = problem.feasible_set(current);
-        let lim = cart.max_wheel_speed;
+        let lim = base.command_limits();
 
         let mut best = *current;
-        let mut best_wheels = WheelSpeeds::default();
+        let mut best_command = base.rest();
         let mut g_best = problem.objective(target, current);
         let mut evaluations = 1u32;
 
         let mut candidate = *current;
-        let mut wheels = WheelSpeeds::default();
+        // The base command of the candidate, entry by entry as `BaseCommand::values` orders it.
+        let mut command = [0.0f64; 3];
         let mut joint_cols = [Vector3::zeros(); N];
-        let mut wheel_cols = [Vector3::zeros(); 2];
+        let mut base_cols = [Vector3::zeros(); 3];
         let (lower, upper) = (set.joint_lower(), set.joint_upper());
         let mut iterations = 0;
         'iterate: while iterations < p.iterations {
-            let tip = robot.jacobian(&candidate, &mut joint_cols, &mut wheel_cols);
+            let (tip, nb) = robot.jacobian(&candidate, &mut joint_cols, &mut base_cols);
             evaluations += 1;
             let mut e = target - tip;
             let len = e.norm();
             if len > p.max_error_step {
                 e *= p.max_error_step / len;
             }
-            let wheel_now = [wheels.left, wheels.right];
+            let command_now = command;
 
             // Active set: a variable on a bound whose step points outward is dropped and the
-            // 3 × 3 system solved again (at most m + 2 times).
+            // 3 × 3 system solved again (at most m + b times).
             let mut frozen = [false; N];
-            let mut wheel_frozen = [false; 2];
+            let mut base_frozen = [false; 3];
             let mut step = [0.0; N];
-            let mut wheel_step = [0.0; 2];
-            for _ in 0..m + 3 {
+            let mut base_step = [0.0; 3];
+            for _ in 0..m + nb + 1 {
                 let mut jjt = Matrix3::zeros();
                 for (col, &f) in joint_cols[..m].iter().zip(&frozen[..m]) {
                     if !f {
                         jjt += col * col.transpose();
                     }
                 }
-                for (col, &f) in wheel_cols.iter().zip(&wheel_frozen) {
+                for (col, &f) in base_cols[..nb].iter().zip(&base_frozen) {
                     if !f {
                         jjt += col * col.transpose();
                     }
@@ -203,16 +207,16 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
                         changed = true;
                     }
                 }
-                for w in 0..2 {
-                    wheel_step[w] = if wheel_frozen[w] {
+                for w in 0..nb {
+                    base_step[w] = if base_frozen[w] {
                         0.0
                     } else {
-                        wheel_cols[w].dot(&y) / ts
+                        base_cols[w].dot(&y) / ts
                     };
-                    let outward = (wheel_now[w] >= lim && wheel_step[w] > 0.0)
-                        || (wheel_now[w] <= -lim && wheel_step[w] < 0.0);
+                    let outward = (command_now[w] >= lim[w] && base_step[w] > 0.0)
+                        || (command_now[w] <= -lim[w] && base_step[w] < 0.0);
                     if outward {
-                        wheel_frozen[w] = true;
+                        base_frozen[w] = true;
                         changed = true;
                     }
                 }
@@ -221,7 +225,7 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
                 }
             }
 
-            // The step is scaled as a whole to stay inside the tick's box and the wheel
+            // The step is scaled as a whole to stay inside the tick's box and the command
             // limits: clipping entries one by one would turn it away from the descent
             // direction, and a far target then stalls.
             let mut alpha: f64 = 1.0;
@@ -233,11 +237,12 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
                     alpha = alpha.min((lower[j] - q) / step[j]);
                 }
             }
-            for (w, dw) in wheel_now.into_iter().zip(wheel_step) {
-                if dw > 0.0 && w + dw > lim {
-                    alpha = alpha.min((lim - w) / dw);
-                } else if dw < 0.0 && w + dw < -lim {
-                    alpha = alpha.min((-lim - w) / dw);
+            for w in 0..nb {
+                let (u, du) = (command_now[w], base_step[w]);
+                if du > 0.0 && u + du > lim[w] {
+                    alpha = alpha.min((lim[w] - u) / du);
+                } else if du < 0.0 && u + du < -lim[w] {
+                    alpha = alpha.min((-lim[w] - u) / du);
                 }
             }
             let alpha = alpha.max(0.0);
@@ -245,12 +250,12 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
             for (q, dq) in proposal.q[..m].iter_mut().zip(&step[..m]) {
                 *q += alpha * dq;
             }
-            wheels = WheelSpeeds {
-                left: (wheels.left + alpha * wheel_step[0]).clamp(-lim, lim),
-                right: (wheels.right + alpha * wheel_step[1]).clamp(-lim, lim),
-            };
-            proposal.cart = cart.integrate(current.cart, wheels, ts);
-            wheels = set.project(&mut proposal);
+            for w in 0..nb {
+                command[w] = command_now[w] + alpha * base_step[w];
+            }
+            proposal.cart = base.integrate(current.cart, command, ts).0;
+            let projected = set.project(&mut proposal);
+            command = projected.values().0;
             candidate = proposal;
             let g = problem.objective(target, &candidate);
             evaluations += 1;
@@ -258,7 +263,7 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
             if g < g_best {
                 g_best = g;
                 best = candidate;
-                best_wheels = wheels;
+                best_command = projected;
             }
         }
         Ok(TickOutcome {
@@ -266,7 +271,7 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
             objective: g_best,
             evaluations,
             iterations,
-            wheel_speeds: best_wheels,
+            base_command: best_command,
         })
     }
 

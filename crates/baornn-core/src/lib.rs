@@ -50,7 +50,9 @@ pub use projection::{Constraint, FeasibleSet};
 pub use pso::{Pso, PsoParams};
 pub use solver::{TickOutcome, TrackingSolver};
 pub use tracking::{record_into, track, TickRecord, TrackingOptions, TrackingSummary};
-pub use trajectory::{Circle, PaperTrajectory, PiecewiseLinear, Rectangle, Rhodonea, Trajectory};
+pub use trajectory::{
+    Circle, PaperTrajectory, PiecewiseLinear, Rectangle, Rhodonea, Trajectory, Transformed,
+};
 
 pub use mm_kinematics;
 

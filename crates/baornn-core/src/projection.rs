@@ -3,24 +3,23 @@
 //! Given the state Θ_k at the start of the tick and a proposal Θ:
 //! 1. joints are clamped into their box: position limits, intersected with
 //!    `θ_k ± v_max·Ts` when joint velocity limits are on;
-//! 2. the proposed cart increment (Δx, Δy, Δψ) is mapped to the nearest body rates (v, ω) the
-//!    cart can realise, by least squares at the current heading (the forward component gives
-//!    v·Ts; the lateral one, which only an offset `d ≠ 0` can produce, and Δψ share ω·Ts; one
-//!    metre weighs as one radian);
-//! 3. (v, ω) become wheel speeds, each clamped into ±φ̇_max;
-//! 4. the cart pose is integrated exactly over the tick with those wheel speeds held.
+//! 2. the base pose goes to the pose one tick reaches that the base kind maps the proposal to
+//!    ([`Base::project`](mm_kinematics::Base::project)): a fixed base stays; a
+//!    differential-drive cart takes the nearest body rates (v, ω) by least squares at the
+//!    current heading, clamps each wheel into ±φ̇_max and integrates the arc exactly; an
+//!    omnidirectional base clamps its body velocity into its limits and integrates exactly.
 //!
-//! So every returned state satisfies the joint limits, the wheel-speed limits and the
+//! So every returned state satisfies the joint limits, the base's limits and (for a cart) the
 //! nonholonomic constraint by construction.
 
-use mm_kinematics::{BodyRates, RobotState, WheelSpeeds};
+use mm_kinematics::{BaseCommand, RobotState};
 
 use crate::problem::TrackingProblem;
 
 /// An OpEn-style projection: maps any proposal to a member of the set.
 pub trait Constraint<const N: usize> {
-    /// Replaces `state` by its projection and returns the wheel speeds that realise it.
-    fn project(&self, state: &mut RobotState<N>) -> WheelSpeeds;
+    /// Replaces `state` by its projection and returns the base command that realises it.
+    fn project(&self, state: &mut RobotState<N>) -> BaseCommand;
 }
 
 /// The states reachable from Θ_k in one tick (see the module docs).
@@ -78,44 +77,39 @@ impl<'a, const N: usize> FeasibleSet<'a, N> {
         &self.upper
     }
 
-    /// Largest |Δx|, |Δy| (m) and |Δψ| (rad) of the reference point in one tick: a box that
-    /// contains every reachable cart pose (PSO draws its initial swarm in it).
-    pub fn cart_reach(&self) -> [f64; 3] {
-        let cart = self.problem.robot().cart();
-        let ts = self.problem.ts();
-        let v_max = cart.max_speed();
-        let omega_max = v_max / cart.half_track;
-        let planar = (v_max + cart.offset.abs() * omega_max) * ts;
-        [planar, planar, omega_max * ts]
+    /// Largest |Δx|, |Δy| (m) and |Δψ| (rad) of the base in one tick: a box that contains
+    /// every reachable base pose (PSO searches in it; zero for a fixed base).
+    pub fn base_reach(&self) -> [f64; 3] {
+        self.problem.robot().base().reach(self.problem.ts())
     }
 
-    /// P_Ω(Θ): the projection of `proposal`, with the wheel speeds that realise it.
+    /// P_Ω(Θ): the projection of `proposal`, with the base command that realises it.
     #[inline]
-    pub fn project_onto_feasible(&self, proposal: &RobotState<N>) -> (RobotState<N>, WheelSpeeds) {
+    pub fn project_onto_feasible(&self, proposal: &RobotState<N>) -> (RobotState<N>, BaseCommand) {
         let mut out = *proposal;
-        let wheels = self.project(&mut out);
-        (out, wheels)
+        let command = self.project(&mut out);
+        (out, command)
     }
 
     /// Whether `state` is in the set, to a tolerance `tol` (used by tests and debug checks):
-    /// joints within the tick's box, and the cart pose one the wheels can reach.
+    /// joints within the tick's box, and a base pose the base can reach in one tick.
     pub fn contains(&self, state: &RobotState<N>, tol: f64) -> bool {
         let dof = self.problem.robot().dof();
         let joints_ok = (0..dof)
             .all(|i| state.q[i] >= self.lower[i] - tol && state.q[i] <= self.upper[i] + tol);
-        let cart = self.problem.robot().cart();
-        let wheels = cart.wheel_speeds_between(self.from.cart, state.cart, self.problem.ts());
-        let lim = cart.max_wheel_speed * (1.0 + tol);
         joints_ok
-            && cart.step_residual(self.from.cart, state.cart).abs() <= tol
-            && wheels.left.abs() <= lim
-            && wheels.right.abs() <= lim
+            && self.problem.robot().base().can_reach(
+                self.from.cart,
+                state.cart,
+                self.problem.ts(),
+                tol,
+            )
     }
 }
 
 impl<const N: usize> Constraint<N> for FeasibleSet<'_, N> {
     #[inline]
-    fn project(&self, state: &mut RobotState<N>) -> WheelSpeeds {
+    fn project(&self, state: &mut RobotState<N>) -> BaseCommand {
         let dof = self.problem.robot().dof();
         for ((q, lo), hi) in state.q[..dof]
             .iter_mut()
@@ -124,31 +118,13 @@ impl<const N: usize> Constraint<N> for FeasibleSet<'_, N> {
         {
             *q = q.clamp(*lo, *hi);
         }
-
-        let cart = self.problem.robot().cart();
-        let ts = self.problem.ts();
-        let dx = state.cart.x - self.from.cart.x;
-        let dy = state.cart.y - self.from.cart.y;
-        let dpsi = state.cart.psi - self.from.cart.psi;
-        let forward = dx * self.cos_psi + dy * self.sin_psi;
-        let lateral = -dx * self.sin_psi + dy * self.cos_psi;
-        let d = cart.offset;
-        let rates = BodyRates {
-            v: forward / ts,
-            omega: (d * lateral + dpsi) / ((1.0 + d * d) * ts),
-        };
-        let wanted = cart.wheel_speeds(rates);
-        let lim = cart.max_wheel_speed;
-        let wheels = WheelSpeeds {
-            left: wanted.left.clamp(-lim, lim),
-            right: wanted.right.clamp(-lim, lim),
-        };
-        state.cart = cart.integrate_rates_from(
+        let (pose, command) = self.problem.robot().base().project(
             self.from.cart,
             (self.sin_psi, self.cos_psi),
-            cart.body_rates(wheels),
-            ts,
+            state.cart,
+            self.problem.ts(),
         );
-        wheels
+        state.cart = pose;
+        command
     }
 }

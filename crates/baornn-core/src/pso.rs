@@ -17,7 +17,7 @@
 //!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
-use mm_kinematics::{RobotState, WheelSpeeds};
+use mm_kinematics::{BaseCommand, RobotState};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -134,11 +134,11 @@ pub struct Pso<const N: usize, const S: usize> {
     velocity: [RobotState<N>; S],
     best_position: [RobotState<N>; S],
     best_value: [f64; S],
-    best_wheels: [WheelSpeeds; S],
+    best_wheels: [BaseCommand; S],
     /// This iteration's objective and wheel speeds per particle: personal bests are updated
     /// only after every particle has moved, as in MATLAB's synchronous swarm.
     value: [f64; S],
-    wheels: [WheelSpeeds; S],
+    wheels: [BaseCommand; S],
     /// Neighbourhood best per particle, drawn before anyone moves.
     social: [usize; S],
     /// Scratch permutation for drawing neighbourhoods without replacement.
@@ -164,9 +164,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             velocity: [RobotState::default(); S],
             best_position: [RobotState::default(); S],
             best_value: [f64::INFINITY; S],
-            best_wheels: [WheelSpeeds::default(); S],
+            best_wheels: [BaseCommand::None; S],
             value: [f64::INFINITY; S],
-            wheels: [WheelSpeeds::default(); S],
+            wheels: [BaseCommand::None; S],
             social: [0; S],
             order: core::array::from_fn(|i| i),
         })
@@ -202,7 +202,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
         let set = problem.feasible_set(current);
 
         // Initial box: one tick's reach around Θ_k (see the module docs).
-        let reach = set.cart_reach();
+        let reach = set.base_reach();
         let mut lo = RobotState::<N>::default();
         let mut hi = RobotState::<N>::default();
         for (i, r) in reach.iter().enumerate() {
@@ -249,9 +249,9 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             self.best_position[p] = x;
             self.best_value[p] = g;
             self.best_wheels[p] = wheels;
-            // Particle 0 is the current state, reached with the wheels at rest.
+            // Particle 0 is the current state, reached with the base at rest.
             if p == 0 {
-                self.best_wheels[p] = WheelSpeeds::default();
+                self.best_wheels[p] = problem.robot().base().rest();
             }
             if g < g_best {
                 g_best = g;
@@ -410,7 +410,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             objective: g_best,
             evaluations,
             iterations,
-            wheel_speeds: self.best_wheels[i_best],
+            base_command: self.best_wheels[i_best],
         })
     }
 

@@ -1,7 +1,7 @@
 //! The interface every tracking solver implements: one control tick, from the current state and
 //! the new reference to the next feasible state.
 
-use mm_kinematics::{RobotState, WheelSpeeds};
+use mm_kinematics::{BaseCommand, RobotState};
 use nalgebra::Vector3;
 
 use crate::error::CoreError;
@@ -18,8 +18,9 @@ pub struct TickOutcome<const N: usize> {
     pub evaluations: u32,
     /// Solver iterations run.
     pub iterations: u32,
-    /// Wheel speeds held over the tick to reach `state`.
-    pub wheel_speeds: WheelSpeeds,
+    /// The base command held over the tick to reach `state` (wheel speeds of a
+    /// differential drive, body velocity of an omnidirectional base, nothing for a fixed one).
+    pub base_command: BaseCommand,
 }
 
 /// A solver of the per-tick tracking problem.

@@ -5,7 +5,7 @@
 //! Θ_{k+1}; the record of the tick is stamped t_{k+1}. No heap: records go to a callback
 //! (or into a caller's slice with [`record_into`]).
 
-use mm_kinematics::{RobotState, WheelSpeeds};
+use mm_kinematics::{BaseCommand, RobotState};
 use nalgebra::Vector3;
 
 use crate::error::CoreError;
@@ -31,8 +31,8 @@ pub struct TickRecord<const N: usize> {
     pub error: Vector3<f64>,
     /// g = ‖e‖, metres.
     pub objective: f64,
-    /// Wheel speeds held over the tick, rad/s.
-    pub wheel_speeds: WheelSpeeds,
+    /// The base command held over the tick (wheel speeds, rad/s, for a cart).
+    pub base_command: BaseCommand,
     /// Objective evaluations the tick used.
     pub evaluations: u32,
 }
@@ -118,7 +118,7 @@ where
             reference,
             error,
             objective: error.norm(),
-            wheel_speeds: out.wheel_speeds,
+            base_command: out.base_command,
             evaluations: out.evaluations,
         };
         evaluations += u64::from(out.evaluations);

@@ -4,7 +4,7 @@
 use core::f64::consts::TAU;
 
 use mm_kinematics::math::sin_cos;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::error::CoreError;
 
@@ -350,5 +350,46 @@ impl Trajectory for PaperTrajectory {
             PaperTrajectory::Rectangle(r) => r.position(t),
             PaperTrajectory::Rhodonea(r) => r.position(t),
         }
+    }
+}
+
+/// A path moved rigidly: x(t) = to + R·(x_path(t) − pivot), e.g. to bring the paper's paths
+/// into the reach of another robot. `rotation` must be a rotation matrix (checked to 1e-9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transformed<T> {
+    path: T,
+    pivot: Vector3<f64>,
+    rotation: Matrix3<f64>,
+    to: Vector3<f64>,
+}
+
+impl<T: Trajectory> Transformed<T> {
+    /// `path` turned by `rotation` about `pivot`, which goes to `to`.
+    pub fn new(
+        path: T,
+        pivot: Vector3<f64>,
+        rotation: Matrix3<f64>,
+        to: Vector3<f64>,
+    ) -> Result<Self, CoreError> {
+        check_vec(&pivot, "pivot")?;
+        check_vec(&to, "to")?;
+        let orthonormal = (rotation.transpose() * rotation - Matrix3::identity())
+            .iter()
+            .all(|v| v.abs() <= 1e-9);
+        if !(orthonormal && rotation.determinant() > 0.0) {
+            return Err(CoreError::InvalidParameter { name: "rotation" });
+        }
+        Ok(Self {
+            path,
+            pivot,
+            rotation,
+            to,
+        })
+    }
+}
+
+impl<T: Trajectory> Trajectory for Transformed<T> {
+    fn position(&self, t: f64) -> Vector3<f64> {
+        self.to + self.rotation * (self.path.position(t) - self.pivot)
     }
 }

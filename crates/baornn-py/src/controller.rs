@@ -5,13 +5,14 @@
 use std::time::Instant;
 
 use baornn_core::{MetricsAccumulator, TickRecord, TrackingOptions, TrackingProblem};
-use mm_kinematics::RobotState;
+use mm_kinematics::{BaseCommand, RobotState};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args::{array1, array2, finite, read_vector, value_error};
+use crate::base::command_values;
 use crate::robot::{flat_state, PyMobileManipulator, CAPACITY};
 use crate::solver::{core_error, Solver, SolverConfig};
 use crate::trajectory::PyTrajectory;
@@ -37,7 +38,7 @@ pub struct PyStepResult {
     /// Solver iterations the tick ran.
     #[pyo3(get)]
     iterations: u32,
-    wheels: [f64; 2],
+    command: BaseCommand,
 }
 
 #[pymethods]
@@ -55,10 +56,19 @@ impl PyStepResult {
         array1(py, &[self.tip.x, self.tip.y, self.tip.z])
     }
 
-    /// Wheel speeds (left, right) held over the tick, rad/s (2,).
+    /// Wheel speeds (left, right) held over the tick, rad/s (2,); only for a
+    /// differential-drive cart (`base_command` serves every base).
     #[getter]
-    fn wheel_speeds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, &self.wheels)
+    fn wheel_speeds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let w = self.command.wheel_speeds().ok_or_else(no_wheels)?;
+        Ok(array1(py, &[w.left, w.right]))
+    }
+
+    /// The base command held over the tick: wheel speeds (left, right) in rad/s for a cart,
+    /// body velocity (vx, vy, omega) for an omnidirectional base, empty for a fixed base.
+    #[getter]
+    fn base_command<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, &command_values(&self.command))
     }
 
     fn __repr__(&self) -> String {
@@ -116,12 +126,20 @@ impl PyController {
             objective: out.objective,
             evaluations: out.evaluations,
             iterations: out.iterations,
-            wheels: [out.wheel_speeds.left, out.wheel_speeds.right],
+            command: out.base_command,
         })
     }
 }
 
-/// A checked initial state for `robot` under `problem` (finite, joints within limits).
+fn no_wheels() -> PyErr {
+    value_error(
+        "wheel_speeds",
+        "only a differential-drive base has wheel speeds; use base_command",
+    )
+}
+
+/// A checked initial state for `robot` under `problem` (finite, joints within limits, or
+/// past them by at most `STATE_TOLERANCE` and clamped).
 fn initial_state(
     robot: &PyMobileManipulator,
     problem: &TrackingProblem<CAPACITY>,
@@ -130,7 +148,7 @@ fn initial_state(
     match state.filter(|s| !s.is_none()) {
         None => Ok(robot.inner.home()),
         Some(s) => {
-            let s = robot.read_state(s, "state")?;
+            let s = robot.read_measured_state(s, "state")?;
             problem
                 .check_state(&s)
                 .map_err(|e| value_error("state", e))?;
@@ -394,11 +412,24 @@ impl PyRun {
         PyArray1::from_vec(py, v)
     }
 
-    /// Wheel speeds (left, right) per tick (n, 2), rad/s.
+    /// Wheel speeds (left, right) per tick (n, 2), rad/s; only for a differential-drive
+    /// cart (`base_command` serves every base).
     #[getter]
     fn wheel_speeds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        self.column(py, 2, |r, out| {
-            out.extend_from_slice(&[r.wheel_speeds.left, r.wheel_speeds.right])
+        if self.robot.get().inner.cart().is_none() {
+            return Err(no_wheels());
+        }
+        self.base_command(py)
+    }
+
+    /// Base commands per tick (n, k): wheel speeds (k = 2, rad/s) for a cart, body
+    /// velocity (vx, vy, omega; k = 3) for an omnidirectional base, (n, 0) for a fixed base.
+    #[getter]
+    fn base_command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let k = self.robot.get().inner.base().columns();
+        self.column(py, k, |r, out| {
+            let (v, n) = r.base_command.values();
+            out.extend_from_slice(&v[..n]);
         })
     }
 

@@ -7,13 +7,15 @@
 use pyo3::prelude::*;
 
 mod args;
+mod base;
 mod controller;
 mod robot;
 mod solver;
 mod trajectory;
 
+pub use base::{PyFixedBase, PyMecanumWheels, PyOmniBase};
 pub use controller::{track, PyController, PyRun, PyStepResult};
-pub use robot::{iiwa14, PyDiffDriveCart, PyMobileManipulator, CAPACITY};
+pub use robot::{iiwa14, PyDiffDriveCart, PyMobileManipulator, CAPACITY, STATE_TOLERANCE};
 pub use solver::{SOLVERS, SWARM_CAPACITY};
 pub use trajectory::{paper_trajectories, PyTrajectory};
 
@@ -31,7 +33,11 @@ fn _baornn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CAPACITY", CAPACITY)?;
     m.add("SWARM_CAPACITY", SWARM_CAPACITY)?;
     m.add("SOLVERS", SOLVERS.to_vec())?;
+    m.add("STATE_TOLERANCE", STATE_TOLERANCE)?;
     m.add_class::<PyDiffDriveCart>()?;
+    m.add_class::<PyFixedBase>()?;
+    m.add_class::<PyOmniBase>()?;
+    m.add_class::<PyMecanumWheels>()?;
     m.add_class::<PyMobileManipulator>()?;
     m.add_class::<PyTrajectory>()?;
     m.add_class::<PyController>()?;

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use mm_kinematics::{
-    CartMount, CartPose, CartVelocity, DiffDriveCart, MobileManipulator, RobotState, SerialChain,
-    UrdfChain, WheelSpeeds,
+    Base, CartMount, CartPose, CartVelocity, DiffDriveCart, MobileManipulator, RigidTransform,
+    RobotState, SerialChain, UrdfChain, WheelSpeeds,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyString;
 
 use crate::args::{array1, array2, finite, read_vector, type_error, value_error};
+use crate::base::{base_object, read_base, read_transform};
 use crate::UrdfError;
 
 /// Joint capacity of the Python robot: chains with more movable joints are refused.
@@ -21,6 +22,10 @@ pub const CAPACITY: usize = 16;
 /// Largest state length `3 + CAPACITY`.
 pub(crate) const STATE_CAPACITY: usize = CAPACITY + 3;
 
+/// How far (rad or m) a measured joint may be past a limit and still be accepted, clamped onto
+/// it (encoder noise); a joint further out is an error.
+pub const STATE_TOLERANCE: f64 = 1e-6;
+
 /// A differential-drive cart (eq. 7 of the paper).
 ///
 /// `r` wheel radius (m), `R` half the wheel separation (m), `L` height of the arm mount
@@ -28,7 +33,7 @@ pub(crate) const STATE_CAPACITY: usize = CAPACITY + 3;
 /// (m), `phi_max` wheel-speed limit (rad/s), `mount` the arm base offset from the reference
 /// point at height L in the cart frame (m) and `mount_yaw` its yaw (rad).
 #[pyclass(name = "DiffDriveCart", module = "baornn", frozen)]
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct PyDiffDriveCart {
     pub(crate) inner: DiffDriveCart,
 }
@@ -220,8 +225,9 @@ fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<CartPose> {
     })
 }
 
-/// A serial arm on a differential-drive cart. The state is
-/// Θ = [x, y, psi, q1..qm]: the pose of the cart's reference point and the joint positions.
+/// A serial arm on a base (a `DiffDriveCart`, a `FixedBase` or an `OmniBase`). The state is
+/// Θ = [x, y, psi, q1..qm] for every base: the planar pose of the base's reference point
+/// (constant for a fixed base) and the joint positions.
 #[pyclass(name = "MobileManipulator", module = "baornn", frozen)]
 #[derive(Clone)]
 pub struct PyMobileManipulator {
@@ -262,12 +268,27 @@ impl PyMobileManipulator {
     }
 
     fn from_chain(
-        cart: DiffDriveCart,
+        base: Base,
+        mount: RigidTransform,
         chain: SerialChain<CAPACITY>,
         joint_names: Vec<String>,
     ) -> PyResult<Self> {
-        let inner = MobileManipulator::new(cart, chain).map_err(|e| value_error("cart", e))?;
+        let inner =
+            MobileManipulator::with_base(base, mount, chain).map_err(|e| value_error("base", e))?;
         Ok(Self { inner, joint_names })
+    }
+
+    /// A state the controller starts or continues from: checked, with joints past a limit
+    /// by at most `STATE_TOLERANCE` clamped onto it.
+    pub(crate) fn read_measured_state(
+        &self,
+        obj: &Bound<'_, PyAny>,
+        name: &str,
+    ) -> PyResult<RobotState<CAPACITY>> {
+        let s = self.read_state(obj, name)?;
+        self.inner
+            .admit_state(&s, STATE_TOLERANCE)
+            .map_err(|e| value_error(name, e))
     }
 }
 
@@ -312,16 +333,19 @@ fn vec3(v: Vector3<f64>) -> [f64; 3] {
 impl PyMobileManipulator {
     /// Loads the chain `base_link` → `tip_link` from a URDF file path (str or os.PathLike)
     /// or from URDF XML text (a str starting with `<`), and mounts it on `cart` (the default
-    /// cart if None). Raises `UrdfError` for any problem with the description.
+    /// cart if None) or on `base` at `mount` (see `iiwa14`). Raises `UrdfError` for any
+    /// problem with the description.
     #[staticmethod]
-    #[pyo3(signature = (path_or_xml, base_link, tip_link, cart=None))]
+    #[pyo3(signature = (path_or_xml, base_link, tip_link, cart=None, base=None, mount=None))]
     fn from_urdf(
         path_or_xml: &Bound<'_, PyAny>,
         base_link: &str,
         tip_link: &str,
         cart: Option<&Bound<'_, PyDiffDriveCart>>,
+        base: Option<&Bound<'_, PyAny>>,
+        mount: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let cart = cart.map(|c| c.get().inner).unwrap_or_default();
+        let (base, mount) = base_and_mount(cart, base, mount)?;
         let source = if let Ok(s) = path_or_xml.cast::<PyString>() {
             let s = s.to_cow()?;
             if s.trim_start().starts_with('<') {
@@ -340,7 +364,7 @@ impl PyMobileManipulator {
         };
         let (chain, joint_names) =
             load_urdf(&source, base_link, tip_link).map_err(UrdfError::new_err)?;
-        Self::from_chain(cart, chain, joint_names)
+        Self::from_chain(base, mount, chain, joint_names)
     }
 
     /// Number of arm joints m (the state has m + 3 entries).
@@ -394,12 +418,28 @@ impl PyMobileManipulator {
             .collect()
     }
 
-    /// The cart.
+    /// The differential-drive cart, or None when the base is another kind.
     #[getter]
-    fn cart(&self) -> PyDiffDriveCart {
-        PyDiffDriveCart {
-            inner: *self.inner.cart(),
-        }
+    fn cart(&self) -> Option<PyDiffDriveCart> {
+        self.inner.cart().map(|c| PyDiffDriveCart { inner: *c })
+    }
+
+    /// The base: a `DiffDriveCart`, `FixedBase` or `OmniBase`.
+    #[getter]
+    fn base(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        base_object(py, self.inner.base())
+    }
+
+    /// "diff_drive", "fixed" or "omni".
+    #[getter]
+    fn base_kind(&self) -> &'static str {
+        self.inner.base().kind()
+    }
+
+    /// The arm's mount: the 4×4 transform from the base frame to the arm's base.
+    #[getter]
+    fn mount<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        homogeneous(py, self.inner.mount().to_isometry())
     }
 
     /// World tip position F(Θ) (3,) for the state [x, y, psi, q1..qm] (eq. 2).
@@ -464,10 +504,8 @@ impl PyMobileManipulator {
         state: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let s = self.read_state(state, "state")?;
-        Ok(array1(
-            py,
-            &vec3(self.inner.cart().arm_base_position(s.cart)),
-        ))
+        let p = self.inner.arm_base_pose(s.cart).translation.vector;
+        Ok(array1(py, &vec3(p)))
     }
 
     /// The initial state (m + 3,): cart at the origin heading along x, joints at zero
@@ -502,11 +540,15 @@ impl PyMobileManipulator {
     }
 
     fn __repr__(&self) -> String {
+        let base = Python::attach(|py| {
+            self.base(py)
+                .and_then(|b| b.bind(py).repr().map(|r| r.to_string()))
+                .unwrap_or_else(|_| self.inner.base().kind().to_owned())
+        });
         format!(
-            "MobileManipulator(dof={}, joints={:?}, cart={})",
+            "MobileManipulator(dof={}, joints={:?}, base={base})",
             self.inner.dof(),
             self.joint_names,
-            self.cart().__repr__()
         )
     }
 }
@@ -522,14 +564,50 @@ fn homogeneous(
     array2(py, 4, 4, flat)
 }
 
+/// The `(base, mount)` of `cart=`, `base=` and `mount=` arguments: a cart is mounted at its
+/// own mount (height L, offset, yaw) unless `mount` is given; a fixed or omnidirectional base
+/// at `mount` (the identity if None); neither: the default cart.
+fn base_and_mount(
+    cart: Option<&Bound<'_, PyDiffDriveCart>>,
+    base: Option<&Bound<'_, PyAny>>,
+    mount: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Base, RigidTransform)> {
+    let base = match (cart, base.filter(|b| !b.is_none())) {
+        (Some(_), Some(_)) => {
+            return Err(type_error(
+                "base",
+                "give the cart either as cart= or as base=, not both",
+            ))
+        }
+        (Some(c), None) => Base::DiffDrive(c.get().inner),
+        (None, Some(b)) => read_base(b)?,
+        (None, None) => Base::DiffDrive(DiffDriveCart::default()),
+    };
+    let mount = match mount.filter(|m| !m.is_none()) {
+        Some(m) => read_transform(m, "mount")?,
+        None => match &base {
+            Base::DiffDrive(c) => c.mount_transform(),
+            _ => RigidTransform::IDENTITY,
+        },
+    };
+    Ok((base, mount))
+}
+
 /// The KUKA LBR iiwa 14 R820 (base → flange) on `cart` (the default cart if None:
-/// r = 0.1 m, R = 0.25 m, L = 0.4 m, d = 0, phi_max = 10 rad/s).
+/// r = 0.1 m, R = 0.25 m, L = 0.4 m, d = 0, phi_max = 10 rad/s), or on `base` (a
+/// `FixedBase`, `OmniBase` or `DiffDriveCart`) at `mount`, a 4×4 transform from the base
+/// frame to the arm's base (default: the cart's own mount, or the identity).
 #[pyfunction]
-#[pyo3(signature = (cart=None))]
-pub fn iiwa14(cart: Option<&Bound<'_, PyDiffDriveCart>>) -> PyResult<PyMobileManipulator> {
-    let cart = cart.map(|c| c.get().inner).unwrap_or_default();
+#[pyo3(signature = (cart=None, base=None, mount=None))]
+pub fn iiwa14(
+    cart: Option<&Bound<'_, PyDiffDriveCart>>,
+    base: Option<&Bound<'_, PyAny>>,
+    mount: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyMobileManipulator> {
+    let (base, mount) = base_and_mount(cart, base, mount)?;
     PyMobileManipulator::from_chain(
-        cart,
+        base,
+        mount,
         mm_kinematics::iiwa14_chain::<CAPACITY>(),
         mm_kinematics::IIWA14_JOINT_NAMES
             .iter()

@@ -289,6 +289,16 @@ impl DiffDriveCart {
         wheels.left.abs() <= lim && wheels.right.abs() <= lim
     }
 
+    /// The arm's mount as a rigid transform from the cart frame: height L plus the
+    /// [`CartMount`] offset and yaw.
+    pub fn mount_transform(&self) -> crate::math::RigidTransform {
+        let [mx, my, mz] = self.mount.xyz;
+        crate::math::RigidTransform::from_xyz_rpy(
+            [mx, my, self.mount_height + mz],
+            [0.0, 0.0, self.mount.yaw],
+        )
+    }
+
     /// Base of the arm in the world for a cart pose: `[x, y, L] + Rz(ψ)·mount`.
     pub fn arm_base_position(&self, pose: CartPose) -> Vector3<f64> {
         let (s, c) = sin_cos(pose.psi);

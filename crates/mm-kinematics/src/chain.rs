@@ -204,6 +204,12 @@ impl<const N: usize> SerialChain<N> {
         self.joints[0].origin = base.compose(&self.joints[0].origin);
     }
 
+    /// Appends a fixed transform after the tip (a tool offset).
+    pub(crate) fn append(&mut self, tool: &RigidTransform) {
+        self.tip = self.tip.compose(tool);
+        self.tip_z = self.tip_z.compose(tool);
+    }
+
     /// Tip position f(θ) in the chain's base frame. Reads the first [`dof`](Self::dof)
     /// entries of `q`; the hot path of every solver.
     #[inline]

@@ -32,6 +32,12 @@ pub enum Field {
     Mount,
     /// The tip frame after the last movable joint.
     Tip,
+    /// A body-velocity limit of an omnidirectional base.
+    MaxBaseVelocity,
+    /// Half the wheelbase or track of mecanum wheels.
+    WheelGeometry,
+    /// A tool offset after the tip.
+    Tool,
 }
 
 impl Field {
@@ -51,6 +57,9 @@ impl Field {
             Field::MaxWheelSpeed => "wheel-speed limit phi_max",
             Field::Mount => "mount pose",
             Field::Tip => "tip frame",
+            Field::MaxBaseVelocity => "base velocity limit",
+            Field::WheelGeometry => "mecanum half length or half width",
+            Field::Tool => "tool offset",
         }
     }
 }
@@ -99,6 +108,11 @@ pub enum ModelError {
         /// Index of the offending entry.
         index: usize,
     },
+    /// A joint position beyond its limit by more than the tolerance.
+    OutsideLimits {
+        /// Index of the movable joint.
+        joint: usize,
+    },
 }
 
 impl fmt::Display for ModelError {
@@ -130,6 +144,10 @@ impl fmt::Display for ModelError {
             ModelError::NonFiniteInput { index } => {
                 write!(f, "input entry {index} is not finite")
             }
+            ModelError::OutsideLimits { joint } => write!(
+                f,
+                "joint {joint}: position beyond its limit by more than the tolerance"
+            ),
         }
     }
 }

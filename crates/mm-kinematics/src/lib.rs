@@ -1,10 +1,13 @@
-//! Kinematics of a redundant mobile manipulator: a serial arm on a differential-drive cart.
+//! Kinematics of a redundant mobile manipulator: a serial arm on a base (fixed, a
+//! differential-drive cart, or omnidirectional).
 //!
 //! - [`SerialChain`]: up to `N` movable joints (revolute, continuous, prismatic) with fixed
 //!   joints folded in; tip position and pose, frame positions, position Jacobian.
 //! - [`DiffDriveCart`]: the cart of eq. (7), its inverse, an exact one-tick integration and
 //!   the nonholonomic constraint of eq. (8).
-//! - [`MobileManipulator`]: both together, F(Θ) = [x̄, ȳ, L]ᵀ + Rz(ψ̄)·(mount + f(θ)) (eq. 2).
+//! - [`Base`]: fixed, [`DiffDriveCart`] or [`OmniBase`]; what one tick reaches and commands.
+//! - [`MobileManipulator`]: arm and base together, F(Θ) = [x̄, ȳ, 0]ᵀ + Rz(ψ̄)·(mount·f(θ))
+//!   (eq. 2, whose mount is the cart height L).
 //! - [`iiwa14()`]: the KUKA LBR iiwa 14 R820 on the default cart, built in.
 //! - With the `urdf` feature (default), chains are read from URDF by base and tip link.
 //!
@@ -20,6 +23,7 @@
 //! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod base;
 pub mod cart;
 pub mod chain;
 pub mod error;
@@ -30,6 +34,7 @@ pub mod robot;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 
+pub use base::{Base, BaseCommand, BodyVelocity, MecanumWheels, OmniBase};
 pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, WheelSpeeds};
 pub use chain::{ChainBuilder, SerialChain};
 pub use error::{Field, ModelError};
@@ -42,6 +47,7 @@ pub use urdf::{LinkRole, UrdfChain, UrdfError, UrdfErrorKind};
 
 /// The types most users need.
 pub mod prelude {
+    pub use crate::base::{Base, BaseCommand, OmniBase};
     pub use crate::cart::{CartPose, DiffDriveCart, WheelSpeeds};
     pub use crate::chain::SerialChain;
     pub use crate::error::ModelError;

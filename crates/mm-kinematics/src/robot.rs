@@ -1,12 +1,27 @@
-//! The whole robot: a [`SerialChain`] mounted on a [`DiffDriveCart`], with the state
+//! The whole robot: a [`SerialChain`] mounted on a [`Base`], with the state
 //! Θ = [x̄, ȳ, ψ̄, θ1..θm] and the forward kinematics of eq. (2).
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use crate::base::Base;
 use crate::cart::{CartPose, DiffDriveCart};
 use crate::chain::SerialChain;
-use crate::error::ModelError;
+use crate::error::{Field, ModelError};
 use crate::math::{sin_cos, RigidTransform};
+
+/// A point of the base frame in the world: `[x, y, 0] + Rz(ψ)·p`, given `(sin ψ, cos ψ)`.
+#[inline(always)]
+fn planar_to_world(pose: CartPose, (s, c): (f64, f64), p: Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y, p.z)
+}
+
+/// The base frame's world pose.
+fn base_isometry(pose: CartPose) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(pose.x, pose.y, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, pose.psi),
+    )
+}
 
 /// Θ = [x̄, ȳ, ψ̄, θ1..θm]: the cart pose and the joint positions (the first `m` of `N`
 /// entries of `q` are used; the rest stay zero).
@@ -56,33 +71,94 @@ impl<const N: usize> RobotState<N> {
     }
 }
 
-/// A serial arm on a differential-drive cart.
+/// A serial arm on a [`Base`]: fixed, a differential-drive cart or omnidirectional.
+///
+/// The state is Θ = [x, y, ψ, θ1..θm] for every base kind: (x, y, ψ) is the planar pose of
+/// the base's reference point in the world (constant for a fixed base, where it places the
+/// arm), θ the joint positions. The arm's base sits at `mount` in the base frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MobileManipulator<const N: usize> {
-    cart: DiffDriveCart,
+    base: Base,
+    mount: RigidTransform,
     arm: SerialChain<N>,
-    /// The arm with its mount (height L, offset, yaw) folded into the first link, so that the
-    /// world tip costs one planar rotation more than the arm alone.
+    /// The arm with its mount folded into the first link (and any tool offset after the tip),
+    /// so that the world tip costs one planar rotation more than the arm alone.
     mounted: SerialChain<N>,
 }
 
 impl<const N: usize> MobileManipulator<N> {
-    /// Mounts `arm` on `cart` (the cart is checked).
+    /// Mounts `arm` on `cart` at the cart's own mount (height L, offset, yaw); the cart is
+    /// checked.
     pub fn new(cart: DiffDriveCart, arm: SerialChain<N>) -> Result<Self, ModelError> {
         let cart = cart.validated()?;
-        let mut mounted = arm.clone();
-        let [mx, my, mz] = cart.mount.xyz;
-        let mount = RigidTransform::from_xyz_rpy(
-            [mx, my, cart.mount_height + mz],
-            [0.0, 0.0, cart.mount.yaw],
-        );
-        mounted.prepend(&mount);
-        Ok(Self { cart, arm, mounted })
+        let mount = cart.mount_transform();
+        Self::with_base(Base::DiffDrive(cart), mount, arm)
     }
 
-    /// The cart.
-    pub fn cart(&self) -> &DiffDriveCart {
-        &self.cart
+    /// Mounts `arm` on `base` at `mount`, the full rigid transform from the base frame
+    /// (reference point on the ground, x along the heading) to the arm's base. Nothing is
+    /// added to it: for a diff-drive cart, its height L and mount fields are not used here.
+    pub fn with_base(
+        base: Base,
+        mount: RigidTransform,
+        arm: SerialChain<N>,
+    ) -> Result<Self, ModelError> {
+        let base = base.validated()?;
+        if !mount
+            .translation
+            .iter()
+            .chain(mount.rotation.iter())
+            .all(|v| v.is_finite())
+        {
+            return Err(ModelError::NonFinite {
+                joint: None,
+                field: Field::Mount,
+            });
+        }
+        let mut mounted = arm.clone();
+        mounted.prepend(&mount);
+        Ok(Self {
+            base,
+            mount,
+            arm,
+            mounted,
+        })
+    }
+
+    /// The same robot with a fixed `tool` transform after the tip: every tip quantity
+    /// (position, pose, Jacobian) is then the tool's.
+    pub fn with_tool(mut self, tool: RigidTransform) -> Result<Self, ModelError> {
+        if !tool
+            .translation
+            .iter()
+            .chain(tool.rotation.iter())
+            .all(|v| v.is_finite())
+        {
+            return Err(ModelError::NonFinite {
+                joint: None,
+                field: Field::Tool,
+            });
+        }
+        self.mounted.append(&tool);
+        Ok(self)
+    }
+
+    /// The base.
+    pub fn base(&self) -> &Base {
+        &self.base
+    }
+
+    /// The differential-drive cart, if the base is one.
+    pub fn cart(&self) -> Option<&DiffDriveCart> {
+        match &self.base {
+            Base::DiffDrive(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// Transform from the base frame to the arm's base.
+    pub fn mount(&self) -> &RigidTransform {
+        &self.mount
     }
 
     /// The arm, in its own base frame.
@@ -96,8 +172,8 @@ impl<const N: usize> MobileManipulator<N> {
         self.arm.dof()
     }
 
-    /// The initial state: cart at the origin heading along x, all joints at zero (clamped into
-    /// their limits where zero is outside them).
+    /// The initial state: base at the origin heading along x, all joints at zero (clamped
+    /// into their limits where zero is outside them).
     pub fn home(&self) -> RobotState<N> {
         let mut s = RobotState::default();
         for (q, j) in s.q.iter_mut().zip(self.arm.joints()) {
@@ -106,16 +182,12 @@ impl<const N: usize> MobileManipulator<N> {
         s
     }
 
-    /// World tip position F(Θ) = [x̄, ȳ, L]ᵀ + Rz(ψ̄)·(mount + f(θ)) (eq. 2).
+    /// World tip position F(Θ) = [x, y, 0]ᵀ + Rz(ψ)·(mount · f(θ)) (eq. 2, where the mount of
+    /// the paper's cart is its height L).
     #[inline]
     pub fn forward(&self, state: &RobotState<N>) -> Vector3<f64> {
         let p = self.mounted.tip_position(&state.q);
-        let (s, c) = sin_cos(state.cart.psi);
-        Vector3::new(
-            state.cart.x + c * p.x - s * p.y,
-            state.cart.y + s * p.x + c * p.y,
-            p.z,
-        )
+        planar_to_world(state.cart, sin_cos(state.cart.psi), p)
     }
 
     /// [`forward`](Self::forward) of two states at once (faster than two calls; see
@@ -123,23 +195,12 @@ impl<const N: usize> MobileManipulator<N> {
     #[inline]
     pub fn forward_pair(&self, a: &RobotState<N>, b: &RobotState<N>) -> [Vector3<f64>; 2] {
         let [pa, pb] = self.mounted.tip_position_pair(&a.q, &b.q);
-        [(a, pa), (b, pb)].map(|(state, p)| {
-            let (s, c) = sin_cos(state.cart.psi);
-            Vector3::new(
-                state.cart.x + c * p.x - s * p.y,
-                state.cart.y + s * p.x + c * p.y,
-                p.z,
-            )
-        })
+        [(a, pa), (b, pb)].map(|(state, p)| planar_to_world(state.cart, sin_cos(state.cart.psi), p))
     }
 
     /// World tip pose.
     pub fn forward_pose(&self, state: &RobotState<N>) -> Isometry3<f64> {
-        let cart = Isometry3::from_parts(
-            Translation3::new(state.cart.x, state.cart.y, 0.0),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, state.cart.psi),
-        );
-        cart * self.mounted.tip_pose(&state.q)
+        base_isometry(state.cart) * self.mounted.tip_pose(&state.q)
     }
 
     /// Arm tip position f(θ) in the arm's base frame.
@@ -148,39 +209,37 @@ impl<const N: usize> MobileManipulator<N> {
         self.arm.tip_position(q)
     }
 
+    /// World pose of the arm's base.
+    pub fn arm_base_pose(&self, pose: CartPose) -> Isometry3<f64> {
+        base_isometry(pose) * self.mount.to_isometry()
+    }
+
     /// World positions of the arm base, every joint frame and the tip (`dof + 2` points, or
     /// fewer if `out` is shorter); returns how many were written.
     pub fn frame_positions(&self, state: &RobotState<N>, out: &mut [Vector3<f64>]) -> usize {
-        let (s, c) = sin_cos(state.cart.psi);
-        let to_world = |p: Vector3<f64>| {
-            Vector3::new(
-                state.cart.x + c * p.x - s * p.y,
-                state.cart.y + s * p.x + c * p.y,
-                p.z,
-            )
-        };
+        let sc = sin_cos(state.cart.psi);
         if out.is_empty() {
             return 0;
         }
-        out[0] = self.cart.arm_base_position(state.cart);
+        out[0] = planar_to_world(state.cart, sc, self.mount.translation);
         let n = self.mounted.frame_positions(&state.q, &mut out[1..]);
         for p in &mut out[1..1 + n] {
-            *p = to_world(*p);
+            *p = planar_to_world(state.cart, sc, *p);
         }
         n + 1
     }
 
-    /// Tip position and its 3 × (m + 2) Jacobian with respect to the joints and the two wheel
-    /// speeds, per unit time (so that `ṗ = J·[θ̇; φ̇_L; φ̇_R]`): the wheel columns move the tip
-    /// only in ways the cart can, so the nonholonomic constraint holds by construction.
-    /// Columns `0..m` are the joints, `m` the left wheel and `m + 1` the right wheel; they are
-    /// written into `joint_columns` and `wheel_columns`.
+    /// Tip position and its 3 × (m + b) Jacobian with respect to the joints and the `b`
+    /// base commands, per unit time (so that `ṗ = J·[θ̇; u]`, with u the command of
+    /// [`Base::jacobian_columns`]: two wheel speeds, three body velocities or none). Columns
+    /// `0..m` are written into `joint_columns` and the base columns into `base_columns`;
+    /// returns the tip and `b`.
     pub fn jacobian(
         &self,
         state: &RobotState<N>,
         joint_columns: &mut [Vector3<f64>; N],
-        wheel_columns: &mut [Vector3<f64>; 2],
-    ) -> Vector3<f64> {
+        base_columns: &mut [Vector3<f64>; 3],
+    ) -> (Vector3<f64>, usize) {
         let p = self.mounted.position_jacobian(&state.q, joint_columns);
         let (s, c) = sin_cos(state.cart.psi);
         let rot = |v: Vector3<f64>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
@@ -188,18 +247,34 @@ impl<const N: usize> MobileManipulator<N> {
             *col = rot(*col);
         }
         let world = Vector3::new(state.cart.x, state.cart.y, 0.0) + rot(p);
-        // The tip relative to the axle centre C, in the world plane.
-        let [cx, cy] = self.cart.axle_centre(state.cart);
-        let rel = Vector3::new(world.x - cx, world.y - cy, 0.0);
-        let heading = Vector3::new(c, s, 0.0);
-        // Tip velocity per unit v is the heading; per unit ω it is ẑ × (p − C).
-        let per_v = heading;
-        let per_omega = Vector3::new(-rel.y, rel.x, 0.0);
-        let r = self.cart.wheel_radius;
-        let k = r / (2.0 * self.cart.half_track);
-        wheel_columns[0] = per_v * (0.5 * r) - per_omega * k;
-        wheel_columns[1] = per_v * (0.5 * r) + per_omega * k;
-        world
+        let mut angular = [Vector3::zeros(); 3];
+        let b = self
+            .base
+            .jacobian_columns(state.cart, &world, base_columns, &mut angular);
+        (world, b)
+    }
+
+    /// A measured state admitted with tolerance `tol`: joints beyond a limit by at most `tol`
+    /// (encoder noise) are clamped onto it, and ψ may be wrapped or unwrapped (it is kept as
+    /// given); entries that are not finite, or joints beyond a limit by more than `tol`, are
+    /// an error.
+    pub fn admit_state(
+        &self,
+        state: &RobotState<N>,
+        tol: f64,
+    ) -> Result<RobotState<N>, ModelError> {
+        let m = self.dof();
+        if let Some(index) = (0..m + 3).find(|&i| !state.get(i).is_finite()) {
+            return Err(ModelError::NonFiniteInput { index });
+        }
+        let mut out = *state;
+        for (j, (q, joint)) in out.q[..m].iter_mut().zip(self.arm.joints()).enumerate() {
+            if *q < joint.lower - tol || *q > joint.upper + tol {
+                return Err(ModelError::OutsideLimits { joint: j });
+            }
+            *q = q.clamp(joint.lower, joint.upper);
+        }
+        Ok(out)
     }
 
     /// Checks a state given as a flat slice `[x, y, ψ, θ1..θm]`.

@@ -1,11 +1,10 @@
 //! The position Jacobian against central finite differences of the forward kinematics.
 
 use mm_kinematics::prelude::*;
-use mm_kinematics::{CartMount, DiffDriveCart};
+use mm_kinematics::{Base, CartMount, DiffDriveCart, OmniBase, RigidTransform};
 use nalgebra::Vector3;
 
-#[test]
-fn jacobian_matches_finite_differences() {
+fn robots() -> Vec<MobileManipulator<7>> {
     let carts = [
         DiffDriveCart::default(),
         DiffDriveCart {
@@ -17,8 +16,22 @@ fn jacobian_matches_finite_differences() {
             ..DiffDriveCart::default()
         },
     ];
-    for cart in carts {
-        let robot = MobileManipulator::<7>::new(cart, iiwa14_chain()).unwrap();
+    let mut out: Vec<_> = carts
+        .into_iter()
+        .map(|c| MobileManipulator::new(c, iiwa14_chain()).unwrap())
+        .collect();
+    let mount = RigidTransform::from_xyz_rpy([0.2, 0.1, 0.5], [0.1, -0.2, 0.7]);
+    let omni = OmniBase::new(1.5, 1.2, 2.0).unwrap();
+    for base in [Base::Fixed, Base::Omni(omni)] {
+        out.push(MobileManipulator::with_base(base, mount, iiwa14_chain()).unwrap());
+    }
+    out
+}
+
+#[test]
+fn jacobian_matches_finite_differences_for_every_base() {
+    for robot in robots() {
+        let nb = robot.base().columns();
         for k in 0..50 {
             let mut s = robot.home();
             for j in 0..7 {
@@ -28,8 +41,9 @@ fn jacobian_matches_finite_differences() {
             s.cart.y = (k as f64 * 0.2).sin();
             s.cart.psi = k as f64 * 0.37;
             let mut jq = [Vector3::zeros(); 7];
-            let mut jw = [Vector3::zeros(); 2];
-            let p = robot.jacobian(&s, &mut jq, &mut jw);
+            let mut jb = [Vector3::zeros(); 3];
+            let (p, b) = robot.jacobian(&s, &mut jq, &mut jb);
+            assert_eq!(b, nb);
             assert!((p - robot.forward(&s)).norm() < 1e-12);
             let h = 1e-6;
             for (j, col) in jq.iter().enumerate() {
@@ -39,26 +53,22 @@ fn jacobian_matches_finite_differences() {
                 let fd = (robot.forward(&a) - robot.forward(&b)) / (2.0 * h);
                 assert!((fd - col).norm() < 1e-7, "joint {j}: {fd} vs {col}");
             }
-            // Wheel columns: tip velocity per unit wheel speed, from integrating a short time.
-            for (w, col) in jw.iter().enumerate() {
-                let speeds = |x: f64| {
-                    if w == 0 {
-                        WheelSpeeds {
-                            left: x,
-                            right: 0.0,
-                        }
-                    } else {
-                        WheelSpeeds {
-                            left: 0.0,
-                            right: x,
-                        }
-                    }
+            // Base columns: tip velocity per unit command, from integrating a short time.
+            for (i, col) in jb[..nb].iter().enumerate() {
+                let unit = |x: f64| {
+                    let mut v = [0.0; 3];
+                    v[i] = x;
+                    v
                 };
                 let (mut a, mut b) = (s, s);
-                a.cart = robot.cart().integrate(s.cart, speeds(1.0), h);
-                b.cart = robot.cart().integrate(s.cart, speeds(-1.0), h);
+                a.cart = robot.base().integrate(s.cart, unit(1.0), h).0;
+                b.cart = robot.base().integrate(s.cart, unit(-1.0), h).0;
                 let fd = (robot.forward(&a) - robot.forward(&b)) / (2.0 * h);
-                assert!((fd - col).norm() < 1e-7, "wheel {w}: {fd} vs {col}");
+                assert!(
+                    (fd - col).norm() < 1e-7,
+                    "{} column {i}: {fd} vs {col}",
+                    robot.base().kind()
+                );
             }
         }
     }

@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use baornn_core::prelude::*;
-use mm_kinematics::{CartPose, DiffDriveCart};
+use mm_kinematics::{Base, CartPose, DiffDriveCart, MecanumWheels, OmniBase, RigidTransform};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -20,6 +20,26 @@ pub fn robot_with_offset(d: f64) -> MobileManipulator<7> {
         ..DiffDriveCart::default()
     };
     MobileManipulator::new(cart, iiwa14_chain()).unwrap()
+}
+
+/// The iiwa14 on every base kind: carts with offsets 0, 0.3 and −0.2 m, a fixed base, an
+/// omnidirectional base with body-velocity limits, and one with mecanum wheel limits too.
+pub fn robots_of_every_base() -> Vec<MobileManipulator<7>> {
+    let mut robots: Vec<_> = [0.0, 0.3, -0.2].map(robot_with_offset).into();
+    let mount = RigidTransform::from_xyz_rpy([0.1, 0.0, 0.5], [0.0, 0.0, 0.3]);
+    let omni = OmniBase::new(0.8, 0.6, 1.2).unwrap();
+    let mecanum = omni
+        .with_mecanum(MecanumWheels {
+            wheel_radius: 0.1,
+            half_length: 0.3,
+            half_width: 0.25,
+            max_wheel_speed: 7.0,
+        })
+        .unwrap();
+    for base in [Base::Fixed, Base::Omni(omni), Base::Omni(mecanum)] {
+        robots.push(MobileManipulator::with_base(base, mount, iiwa14_chain()).unwrap());
+    }
+    robots
 }
 
 /// A random state within the joint limits, the cart anywhere within 5 m, any heading.
