@@ -52,6 +52,7 @@ import json
 import math
 import os
 import platform
+import subprocess
 import sys
 import tempfile
 import time
@@ -327,7 +328,9 @@ class PinkRunner(Runner):
         model = pin.buildModelFromXML(files["plain"])
         data = model.createData()
         self.configuration = pink.Configuration(model, data, np.array(scenario.q0, float))
-        self.task = pink.FrameTask(TIP, position_cost=1.0, orientation_cost=_orientation_cost(self, scenario))
+        self.task = pink.FrameTask(
+            TIP, position_cost=1.0, orientation_cost=_orientation_cost(self, scenario)
+        )
         self.targets = [pin.SE3(scenario.rotation.copy(), p.copy()) for p in scenario.positions()]
         self.ts = scenario.ts
         self.solve_ik = pink.solve_ik
@@ -619,19 +622,24 @@ def _fmt(v, scale=1.0, digits=3):
 
 
 def markdown_table(rows) -> str:
+    """The table: one line per row; a position task's rotation error is marked "free" (the
+    orientation is not asked for there, the figure only shows where it went)."""
     lines = [
         "| solver | version | task | settled position error (mm) | settled rotation error (mrad)"
-        " | µs/tick median | µs/tick p90 |",
-        "|---|---|---|---:|---:|---:|---:|",
+        " | µs/tick median | µs/tick p90 | how |",
+        "|---|---|---|---:|---:|---:|---:|---|",
     ]
     for r in rows:
         if r.error:
-            lines.append(f"| {r.solver} | {r.version} | {r.task} | {r.error} | | | |")
+            lines.append(f"| {r.solver} | {r.version} | {r.task} | {r.error} | | | | |")
             continue
+        rot = _fmt(r.settled_rotation_error_rad, 1e3)
+        if r.task != "pose":
+            rot += " (free)"
         lines.append(
             f"| {r.solver} | {r.version} | {r.task} | {_fmt(r.settled_position_error_m, 1e3)}"
-            f" | {_fmt(r.settled_rotation_error_rad, 1e3)} | {_fmt(r.us_per_tick_median, 1, 4)}"
-            f" | {_fmt(r.us_per_tick_p90, 1, 4)} |"
+            f" | {rot} | {_fmt(r.us_per_tick_median, 1, 3)} | {_fmt(r.us_per_tick_p90, 1, 3)}"
+            f" | {r.note} |"
         )
     return "\n".join(lines)
 
@@ -639,7 +647,15 @@ def markdown_table(rows) -> str:
 def environment() -> dict:
     dists = ["baornn", "placo", "pin-pink", "pin", "mink", "mujoco", "qpsolvers", "daqp",
              "quadprog", "proxsuite", "numpy"]
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
+            capture_output=True, text=True, check=False,
+        ).stdout.strip() or None
+    except OSError:
+        commit = None
     return {
+        "repository_commit": commit,
         "python": sys.version.split()[0],
         "platform": platform.platform(),
         "cpu_count": os.cpu_count(),
