@@ -21,7 +21,8 @@ The scenario, and why the circle is moved:
 - Orientation: the tool points down: the flange normal (link 7's z, which is the x axis of
   the Drake file's `iiwa_link_ee` frame) along -z of the world, and `iiwa_link_ee`'s z along
   +x (away from the robot). `--orientation z-down` asks for the tip frame's z pointing down
-  instead (the flange then points horizontally, away from the robot).
+  instead (the flange then points horizontally, away from the robot); from Q0 the peers lose
+  that path on their joint limits at t ~ 15 s.
 - Start: every solver starts from the same joint vector Q0, a round-valued neighbour of an
   exact solution at t = 0 (so each must first remove a small initial error).
 - Limits: each solver enforces the URDF's joint position and velocity limits with its own
@@ -35,13 +36,17 @@ The scenario, and why the circle is moved:
 - Timing: the timed region is everything a tick needs: set the target (built beforehand in
   each solver's own type), solve, integrate, update the kinematics the next tick reads.
 
+Two tasks, one row per solver each (`--tasks`): "pose" (position and orientation) and
+"position" (the tip position only; the orientation is free and its error, marked "free", only
+says where the tool went), so that baornn's position-only rows have peers to stand beside.
+
 baornn's rows feature-detect the pose task (`Controller(..., task="pose",
 rotation_weight=...)`, `step(target, rotation=R)`) and the fixed base
-(`MobileManipulator.from_urdf(..., base="fixed")`). Without a pose task they run the
-position task and say so in the table ("position task only": their rotation error is then
-not controlled and only shown for reference); without a fixed base they run on a cart with
-L = 0 whose wheels are locked (phi_max = 1e-9 rad/s), so the arm base sits at the world
-origin like the peers', and the largest base drift is reported.
+(`MobileManipulator.from_urdf(..., base="fixed")`). Without the pose task its pose rows say
+"not run: ... no pose task" (nothing is faked); without a fixed base its rows run on a cart
+with L = 0 whose wheels are locked (phi_max = 1e-9 rad/s), so the arm base sits at the world
+origin like the peers', and the JSON reports how far it drifted. baornn's DLS stalls on
+such a cart (see BENCHMARKS.md), so its locked-wheel rows are no measure of DLS.
 """
 
 from __future__ import annotations
@@ -572,6 +577,9 @@ def measure(runners, scenario: Scenario, repeats: int, progress=print):
             except Unavailable as e:
                 failed(i, r, f"not run: {e}")
                 continue
+            except Exception as e:  # an API that changed under the harness: say so, go on
+                failed(i, r, f"set-up failed: {type(e).__name__}: {e}")
+                continue
             try:
                 joints, ns = run_loop(r, scenario.ticks, dof)
             except Exception as e:  # the solver's own failure (no QP solution, limits...)
@@ -674,8 +682,8 @@ def main(argv=None) -> int:
                    help="pose: position + orientation; position: the tip position only")
     p.add_argument("--qp", nargs="+", default=["daqp"],
                    help="QP backends (qpsolvers names) for pink and mink, one row each")
-    p.add_argument("--dls-iterations", nargs="+", type=int, default=[1])
-    p.add_argument("--baornn-iterations", nargs="+", type=int, default=[1, 8, 32])
+    p.add_argument("--dls-iterations", nargs="*", type=int, default=[1])
+    p.add_argument("--baornn-iterations", nargs="*", type=int, default=[1, 8, 32])
     p.add_argument("--seed", type=int, default=1, help="BAORNN's seed")
     p.add_argument("--repeats", type=int, default=3,
                    help="rounds over all solvers; timing pools all rounds")
@@ -686,6 +694,8 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     if args.repeats < 1 or args.duration <= 0 or args.rotation_weight < 0:
         p.error("--repeats must be >= 1, --duration > 0, --rotation-weight >= 0")
+    if any(n < 1 for n in args.dls_iterations + args.baornn_iterations):
+        p.error("iterations per tick must be >= 1")
 
     scenario = Scenario(duration=args.duration, orientation=args.orientation,
                         rotation_weight=args.rotation_weight)
