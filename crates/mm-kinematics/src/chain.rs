@@ -290,6 +290,61 @@ impl<const N: usize> SerialChain<N> {
         written
     }
 
+    /// Poses of every link and of the tip in the chain's base frame (for collision shapes):
+    /// `out[i]` for `i < dof` is the frame of the link moved by joint `i` (its URDF frame,
+    /// joint motion included; for a revolute joint its origin is `frame_positions`' point
+    /// `i`), and `out[dof]` the tip. Writes `dof + 1` poses, or fewer if `out` is shorter,
+    /// and returns that count.
+    pub fn frame_poses(&self, q: &[f64; N], out: &mut [RigidTransform]) -> usize {
+        let mut links = [RigidTransform::IDENTITY; N];
+        let tip = self.link_poses_from(&RigidTransform::IDENTITY, q, &mut links);
+        let n = out.len().min(self.dof);
+        out[..n].copy_from_slice(&links[..n]);
+        if out.len() > self.dof {
+            out[self.dof] = tip;
+            self.dof + 1
+        } else {
+            n
+        }
+    }
+
+    /// [`frame_poses`](Self::frame_poses) after the transform `base`: writes the `dof` link
+    /// poses into `links` and returns the tip pose.
+    pub(crate) fn link_poses_from(
+        &self,
+        base: &RigidTransform,
+        q: &[f64; N],
+        links: &mut [RigidTransform; N],
+    ) -> RigidTransform {
+        let (sin, cos) = sin_cos_prefix(q, self.dof);
+        let mut t = *base;
+        for i in 0..self.dof {
+            t = t.compose(&self.links[i]);
+            if self.prismatic[i] {
+                t.translation += t.rotation.column(2) * q[i];
+            } else {
+                // t·Rz(q) touches only the first two columns.
+                let (s, c) = (sin[i], cos[i]);
+                let c0 = t.rotation.column(0).into_owned();
+                let c1 = t.rotation.column(1).into_owned();
+                t.rotation.set_column(0, &(c0 * c + c1 * s));
+                t.rotation.set_column(1, &(c1 * c - c0 * s));
+            }
+            // The z-axis form turned the joint frame by A (A·e_z = axis); undo it so that the
+            // pose is the URDF link frame. A is the identity for a +z axis.
+            let axis = &self.joints[i].axis;
+            links[i] = if *axis == Vector3::z() {
+                t
+            } else {
+                t.compose(&RigidTransform {
+                    rotation: rotation_z_to(axis).transpose(),
+                    translation: Vector3::zeros(),
+                })
+            };
+        }
+        t.compose(&self.tip_z)
+    }
+
     /// Geometric position Jacobian of the tip (3 × dof, in the chain's base frame) together
     /// with the tip position: column `i` is `z_i × (p − p_i)` for a revolute joint and `z_i`
     /// for a prismatic one. Writes `dof` columns into `columns`.

@@ -6,6 +6,7 @@
 //!   the nonholonomic constraint of eq. (8).
 //! - [`MobileManipulator`]: both together, F(Θ) = [x̄, ȳ, L]ᵀ + Rz(ψ̄)·(mount + f(θ)) (eq. 2).
 //! - [`iiwa14()`]: the KUKA LBR iiwa 14 R820 on the default cart, built in.
+//! - [`collision`]: obstacles, the robot's collision model and the clearance between them.
 //! - With the `urdf` feature (default), chains are read from URDF by base and tip link.
 //!
 //! The core is `#![no_std]` and never allocates; fixed capacities are const generics.
@@ -22,6 +23,7 @@
 
 pub mod cart;
 pub mod chain;
+pub mod collision;
 pub mod error;
 pub mod iiwa14;
 pub mod joint;
@@ -32,6 +34,7 @@ pub mod urdf;
 
 pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, WheelSpeeds};
 pub use chain::{ChainBuilder, SerialChain};
+pub use collision::{GeometryError, Obstacle};
 pub use error::{Field, ModelError};
 pub use iiwa14::{iiwa14, iiwa14_chain, IIWA14_DOF, IIWA14_JOINT_NAMES};
 pub use joint::{Joint, JointKind};

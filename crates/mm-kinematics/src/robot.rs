@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::cart::{CartPose, DiffDriveCart};
 use crate::chain::SerialChain;
+use crate::collision::LinkPoses;
 use crate::error::ModelError;
 use crate::math::{sin_cos, RigidTransform};
 
@@ -168,6 +169,12 @@ impl<const N: usize> MobileManipulator<N> {
             *p = to_world(*p);
         }
         n + 1
+    }
+
+    /// World poses of the cart, the arm base, every link and the tip, for collision checking
+    /// (see [`collision`](crate::collision)).
+    pub fn link_poses(&self, state: &RobotState<N>) -> LinkPoses<N> {
+        LinkPoses::compute(&self.cart, &self.mounted, state.cart, &state.q)
     }
 
     /// Tip position and its 3 × (m + 2) Jacobian with respect to the joints and the two wheel
