@@ -158,7 +158,7 @@ pub fn segment_box_signed(a: &Vector3<f64>, b: &Vector3<f64>, h: &Vector3<f64>) 
         }
     }
     if best > 0.0 {
-        return best.sqrt();
+        return libm::sqrt(best);
     }
     // The segment meets the box: minimise g(t) = max_i (|a_i + t d_i| − h_i), the upper
     // envelope of six lines; its minimum is at an end or where two of the lines cross.
@@ -191,9 +191,9 @@ pub fn segment_box_signed(a: &Vector3<f64>, b: &Vector3<f64>, h: &Vector3<f64>) 
 #[inline]
 pub fn core_obstacle(a: &Vector3<f64>, b: &Vector3<f64>, radius: f64, obstacle: &Obstacle) -> f64 {
     match obstacle {
-        Obstacle::Sphere(s) => point_segment_sq(&s.center(), a, b).sqrt() - s.radius() - radius,
+        Obstacle::Sphere(s) => libm::sqrt(point_segment_sq(&s.center(), a, b)) - s.radius() - radius,
         Obstacle::Capsule(c) => {
-            segment_segment_sq(a, b, &c.a(), &c.b()).sqrt() - c.radius() - radius
+            libm::sqrt(segment_segment_sq(a, b, &c.a(), &c.b())) - c.radius() - radius
         }
         Obstacle::Box(bx) => {
             let (la, lb) = (bx.to_local(a), bx.to_local(b));
@@ -226,7 +226,12 @@ pub fn sphere_obstacle(sphere: &Sphere, obstacle: &Obstacle) -> f64 {
 
 /// Signed distance between two capsules (spheres convert into capsules with `a == b`).
 pub fn capsule_capsule(first: &Capsule, second: &Capsule) -> f64 {
-    segment_segment_sq(&first.a(), &first.b(), &second.a(), &second.b()).sqrt()
+    libm::sqrt(segment_segment_sq(
+        &first.a(),
+        &first.b(),
+        &second.a(),
+        &second.b(),
+    ))
         - first.radius()
         - second.radius()
 }

@@ -201,7 +201,7 @@ fn for_each_pair<const C: usize>(
             ) {
                 continue;
             }
-            let d = segment_segment_sq(&wi.a, &wi.b, &wj.a, &wj.b).sqrt() - wi.radius - wj.radius;
+            let d = libm::sqrt(segment_segment_sq(&wi.a, &wi.b, &wj.a, &wj.b)) - wi.radius - wj.radius;
             let pair = ClearancePair::SelfCollision {
                 first: i,
                 second: j,

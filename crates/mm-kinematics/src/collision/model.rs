@@ -279,15 +279,19 @@ impl From<Capsule> for LinkGeometry {
 /// approximate the link meshes, and a centimetre covers what they leave out.
 pub const IIWA14_PADDING: f64 = 0.01;
 
+// The Drake file's own decimals for pi/2.
+#[allow(clippy::approx_constant)]
+const HALF_PI: f64 = 1.570796326794897;
+
 /// Drake's `iiwa14_primitive_collision.urdf` cylinders, links 0–5: (link, origin xyz, origin
 /// rpy, length, radius). Links 6 and 7 have mesh collision geometry there.
 #[allow(clippy::type_complexity)]
 pub const IIWA14_DRAKE_CYLINDERS: [(usize, [f64; 3], [f64; 3], f64, f64); 6] = [
     (0, [-0.015, 0.0, 0.07], [0.0, 0.0, 0.0], 0.17, 0.139),
     (1, [0.0, -0.014, 0.14], [0.0, 0.0, 0.0], 0.29, 0.101),
-    (2, [0.0, 0.056, 0.035], [1.570796326794897, 0.0, 0.0], 0.29, 0.101),
+    (2, [0.0, 0.056, 0.035], [HALF_PI, 0.0, 0.0], 0.29, 0.101),
     (3, [0.0, 0.025, 0.137], [0.0, 0.0, 0.0], 0.29, 0.092),
-    (4, [0.0, 0.056, 0.025], [1.570796326794897, 0.0, 0.0], 0.25, 0.092),
+    (4, [0.0, 0.056, 0.025], [HALF_PI, 0.0, 0.0], 0.25, 0.092),
     (5, [0.0, 0.03, 0.13], [-0.3, 0.0, 0.0], 0.29, 0.07),
 ];
 
