@@ -129,6 +129,9 @@ pub fn segment_box_signed(a: &Vector3<f64>, b: &Vector3<f64>, h: &Vector3<f64>) 
         }
     }
     let mut best = f64::INFINITY;
+    // Whether a whole piece lies within every slab (then the segment enters the box, even
+    // if rounding leaves the squared distance at its ends a hair above zero).
+    let mut enters = false;
     for k in 0..n - 1 {
         let (lo, hi) = (ts[k], ts[k + 1]);
         let mid = a + d * (0.5 * (lo + hi));
@@ -136,6 +139,7 @@ pub fn segment_box_signed(a: &Vector3<f64>, b: &Vector3<f64>, h: &Vector3<f64>) 
         // f(t) = Σ over the outside axes of (σ_i (a_i + t d_i) − h_i)², a quadratic.
         let mut num = 0.0;
         let mut den = 0.0;
+        let mut outside = false;
         for i in 0..3 {
             let sigma = if mid[i] > h[i] {
                 1.0
@@ -144,20 +148,23 @@ pub fn segment_box_signed(a: &Vector3<f64>, b: &Vector3<f64>, h: &Vector3<f64>) 
             } else {
                 continue;
             };
+            outside = true;
             num += (sigma * a[i] - h[i]) * sigma * d[i];
             den += d[i] * d[i];
         }
+        if !outside {
+            enters = true;
+            break;
+        }
+        // den = 0: the outside coordinates are constant on the piece, and so is f.
         let t = if den > 0.0 {
             (-num / den).clamp(lo, hi)
         } else {
             lo
         };
         best = best.min(box_outside_sq(&(a + d * t), h));
-        if best == 0.0 {
-            break;
-        }
     }
-    if best > 0.0 {
+    if !enters {
         return libm::sqrt(best);
     }
     // The segment meets the box: minimise g(t) = max_i (|a_i + t d_i| − h_i), the upper
