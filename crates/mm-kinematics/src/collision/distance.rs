@@ -198,7 +198,9 @@ pub fn segment_box_signed(a: &Vector3<f64>, b: &Vector3<f64>, h: &Vector3<f64>) 
 #[inline]
 pub fn core_obstacle(a: &Vector3<f64>, b: &Vector3<f64>, radius: f64, obstacle: &Obstacle) -> f64 {
     match obstacle {
-        Obstacle::Sphere(s) => libm::sqrt(point_segment_sq(&s.center(), a, b)) - s.radius() - radius,
+        Obstacle::Sphere(s) => {
+            libm::sqrt(point_segment_sq(&s.center(), a, b)) - s.radius() - radius
+        }
         Obstacle::Capsule(c) => {
             libm::sqrt(segment_segment_sq(a, b, &c.a(), &c.b())) - c.radius() - radius
         }
@@ -238,8 +240,7 @@ pub fn capsule_capsule(first: &Capsule, second: &Capsule) -> f64 {
         &first.b(),
         &second.a(),
         &second.b(),
-    ))
-        - first.radius()
+    )) - first.radius()
         - second.radius()
 }
 

@@ -40,9 +40,8 @@ use nalgebra::Vector3;
 
 pub use error::{GeometryError, GeometryField, ShapeKind};
 pub use model::{
-    default_cart_footprint, iiwa14_collision_model, Body, CollisionModel, LinkGeometry,
-    LinkPoses, RobotShape, IIWA14_DRAKE_CYLINDERS, IIWA14_PADDING, IIWA14_SHAPES,
-    IIWA14_WRIST_CAPSULES,
+    default_cart_footprint, iiwa14_collision_model, Body, CollisionModel, LinkGeometry, LinkPoses,
+    RobotShape, IIWA14_DRAKE_CYLINDERS, IIWA14_PADDING, IIWA14_SHAPES, IIWA14_WRIST_CAPSULES,
 };
 pub use shapes::{
     Capsule, HalfSpace, Obstacle, ObstacleSet, OrientedBox, Sphere, NORMAL_TOLERANCE,
@@ -201,7 +200,8 @@ fn for_each_pair<const C: usize>(
             ) {
                 continue;
             }
-            let d = libm::sqrt(segment_segment_sq(&wi.a, &wi.b, &wj.a, &wj.b)) - wi.radius - wj.radius;
+            let d =
+                libm::sqrt(segment_segment_sq(&wi.a, &wi.b, &wj.a, &wj.b)) - wi.radius - wj.radius;
             let pair = ClearancePair::SelfCollision {
                 first: i,
                 second: j,
