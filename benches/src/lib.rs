@@ -4,9 +4,11 @@
 //! - [`clock`]: the criterion measurement that reads wall time or this thread's on-CPU time;
 //! - [`setup`]: the problems, solver configurations and steady tracking states every solver
 //!   bench and tool uses, so that they all time the same thing;
+//! - [`obstacles`]: the obstacle scene of the clearance benches;
 //! - [`stats`]: percentiles and the least-squares fit of the reports.
 
 pub mod clock;
+pub mod obstacles;
 pub mod setup;
 pub mod stats;
 

@@ -48,7 +48,7 @@ pub use shapes::{
     ROTATION_TOLERANCE,
 };
 
-use distance::{core_obstacle, segment_segment_sq};
+use distance::{core_obstacle, point_box_signed, point_segment_sq, segment_segment_sq};
 
 /// Which two shapes are closest.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -134,6 +134,26 @@ fn world_cores<const N: usize, const C: usize>(
     Ok(out)
 }
 
+/// A pair whose exact distance is still to be computed, with a lower bound of it.
+#[derive(Clone, Copy)]
+struct Candidate {
+    bound: f64,
+    pair: ClearancePair,
+}
+
+/// Candidates held before the closest-bound-first pass (64: the built-in model's 8 shapes
+/// against 4 capsules or boxes, and its 15 self pairs, fit in one round).
+const BATCH: usize = 64;
+
+/// What the scan found for a pair.
+#[derive(Clone, Copy)]
+enum Found {
+    /// The exact distance (half-spaces and spheres: as cheap as a bound).
+    Exact(f64),
+    /// A lower bound; the exact distance is still to be computed.
+    Bound(f64),
+}
+
 /// Whether two bounding spheres `bounds` (sum of radii) apart by `dist2` (squared centre
 /// distance) could hold a pair closer than `limit`: their distance is at least
 /// `√dist2 − bounds`.
@@ -143,79 +163,149 @@ fn may_be_below(dist2: f64, bounds: f64, limit: f64) -> bool {
     k > 0.0 && dist2 < k * k
 }
 
-/// Calls `visit(distance, pair)` for every pair that could be below `limit()` (re-read after
-/// each call); `visit` returns `false` to stop.
+/// Visits the pairs, half-spaces first (exact, and often the floor is closest), then the
+/// other obstacles, then the self-collision pairs. A pair whose bounding spheres are at
+/// least `limit()` apart is skipped; otherwise `visit` gets its exact distance or a lower
+/// bound (the obstacle's signed distance at the centre of the shape's bounding sphere, minus
+/// that sphere's radius: signed distances are 1-Lipschitz) and returns `false` to stop.
 #[inline(always)]
-fn for_each_pair<const C: usize>(
+fn scan<const C: usize>(
     model: &CollisionModel<C>,
     world: &[WorldCore],
     obstacles: &[Obstacle],
-    mut limit: impl FnMut() -> f64,
-    mut visit: impl FnMut(f64, ClearancePair) -> bool,
+    limit: impl Fn() -> f64,
+    mut visit: impl FnMut(Found, ClearancePair) -> bool,
 ) {
-    // Half-spaces first: exact, two dot products a shape, and often the floor is closest.
+    let pair = |shape, obstacle| ClearancePair::Obstacle { shape, obstacle };
     for (k, o) in obstacles.iter().enumerate() {
         if let Obstacle::HalfSpace(hs) = o {
-            let n = hs.normal();
+            let (n, offset) = (hs.normal(), hs.offset());
             for (i, w) in world.iter().enumerate() {
-                let d = n.dot(&w.a).min(n.dot(&w.b)) - hs.offset() - w.radius;
-                let pair = ClearancePair::Obstacle {
-                    shape: i,
-                    obstacle: k,
-                };
-                if d < limit() && !visit(d, pair) {
+                let d = n.dot(&w.a).min(n.dot(&w.b)) - offset - w.radius;
+                if d < limit() && !visit(Found::Exact(d), pair(i, k)) {
                     return;
                 }
             }
         }
     }
     for (k, o) in obstacles.iter().enumerate() {
-        let Some((centre, bound)) = o.bounding_sphere() else {
-            continue;
-        };
-        for (i, w) in world.iter().enumerate() {
-            if !may_be_below((w.centre - centre).norm_squared(), w.bound + bound, limit()) {
-                continue;
+        match o {
+            Obstacle::HalfSpace(_) => {}
+            Obstacle::Sphere(s) => {
+                let (c, r) = (s.center(), s.radius());
+                for (i, w) in world.iter().enumerate() {
+                    if may_be_below((w.centre - c).norm_squared(), w.bound + r, limit()) {
+                        let d = libm::sqrt(point_segment_sq(&c, &w.a, &w.b)) - r - w.radius;
+                        if d < limit() && !visit(Found::Exact(d), pair(i, k)) {
+                            return;
+                        }
+                    }
+                }
             }
-            let d = core_obstacle(&w.a, &w.b, w.radius, o);
-            let pair = ClearancePair::Obstacle {
-                shape: i,
-                obstacle: k,
-            };
-            if d < limit() && !visit(d, pair) {
-                return;
+            Obstacle::Capsule(cap) => {
+                let (p, q, r) = (cap.a(), cap.b(), cap.radius());
+                let (c, bound) = ((p + q) * 0.5, cap.half_length() + r);
+                for (i, w) in world.iter().enumerate() {
+                    if may_be_below((w.centre - c).norm_squared(), w.bound + bound, limit()) {
+                        let lb = libm::sqrt(point_segment_sq(&w.centre, &p, &q)) - r - w.bound;
+                        if lb < limit() && !visit(Found::Bound(lb), pair(i, k)) {
+                            return;
+                        }
+                    }
+                }
+            }
+            Obstacle::Box(b) => {
+                let (c, h) = (b.center(), b.half_extents());
+                let bound = h.norm();
+                for (i, w) in world.iter().enumerate() {
+                    if may_be_below((w.centre - c).norm_squared(), w.bound + bound, limit()) {
+                        let lb = point_box_signed(&b.to_local(&w.centre), &h) - w.bound;
+                        if lb < limit() && !visit(Found::Bound(lb), pair(i, k)) {
+                            return;
+                        }
+                    }
+                }
             }
         }
     }
-    for (i, wi) in world.iter().enumerate() {
-        let mut mask = model.pair_mask(i);
-        while mask != 0 {
-            let j = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let wj = &world[j];
-            if !may_be_below(
-                (wi.centre - wj.centre).norm_squared(),
-                wi.bound + wj.bound,
-                limit(),
-            ) {
-                continue;
-            }
-            let d =
-                libm::sqrt(segment_segment_sq(&wi.a, &wi.b, &wj.a, &wj.b)) - wi.radius - wj.radius;
-            let pair = ClearancePair::SelfCollision {
-                first: i,
-                second: j,
+    for (first, second) in model.self_pairs() {
+        let (wi, wj) = (&world[first], &world[second]);
+        if may_be_below(
+            (wi.centre - wj.centre).norm_squared(),
+            wi.bound + wj.bound,
+            limit(),
+        ) {
+            // The longer core against the shorter one's bounding sphere.
+            let (short, long) = if wi.bound - wi.radius <= wj.bound - wj.radius {
+                (wi, wj)
+            } else {
+                (wj, wi)
             };
-            if d < limit() && !visit(d, pair) {
+            let lb = libm::sqrt(point_segment_sq(&short.centre, &long.a, &long.b))
+                - long.radius
+                - short.bound;
+            let p = ClearancePair::SelfCollision { first, second };
+            if lb < limit() && !visit(Found::Bound(lb), p) {
                 return;
             }
         }
     }
 }
 
+#[inline(always)]
+fn exact(world: &[WorldCore], obstacles: &[Obstacle], pair: ClearancePair) -> f64 {
+    match pair {
+        ClearancePair::Obstacle { shape, obstacle } => {
+            let w = &world[shape];
+            core_obstacle(&w.a, &w.b, w.radius, &obstacles[obstacle])
+        }
+        ClearancePair::SelfCollision { first, second } => {
+            let (wi, wj) = (&world[first], &world[second]);
+            libm::sqrt(segment_segment_sq(&wi.a, &wi.b, &wj.a, &wj.b)) - wi.radius - wj.radius
+        }
+    }
+}
+
+/// Evaluates the held candidates closest bound first, until the smallest bound left is no
+/// smaller than the best distance; empties the batch.
+fn drain(
+    world: &[WorldCore],
+    obstacles: &[Obstacle],
+    batch: &mut [Candidate; BATCH],
+    held: &mut usize,
+    best: &mut Clearance,
+) {
+    while *held > 0 {
+        let mut k = 0;
+        for m in 1..*held {
+            if batch[m].bound < batch[k].bound {
+                k = m;
+            }
+        }
+        if batch[k].bound >= best.distance {
+            break;
+        }
+        let d = exact(world, obstacles, batch[k].pair);
+        if d < best.distance {
+            *best = Clearance {
+                distance: d,
+                pair: Some(batch[k].pair),
+            };
+        }
+        *held -= 1;
+        batch[k] = batch[*held];
+    }
+    *held = 0;
+}
+
 /// The smallest signed distance between the model's shapes placed at `poses` and the
 /// obstacles, and between the model's self-collision pairs; with the pair attaining it.
 /// Errors only when `poses` are of a robot with another number of joints than the model.
+///
+/// Half-spaces and spheres are exact at the cost of a bound, so they are taken at once;
+/// every other pair not ruled out by its bounding spheres gets a lower bound, and those are
+/// evaluated exactly closest bound first, until the smallest bound left is no smaller than
+/// the best distance found.
 pub fn clearance<const N: usize, const C: usize>(
     model: &CollisionModel<C>,
     poses: &LinkPoses<N>,
@@ -227,25 +317,46 @@ pub fn clearance<const N: usize, const C: usize>(
         distance: f64::INFINITY,
         pair: None,
     });
-    for_each_pair(
+    let mut batch = [Candidate {
+        bound: 0.0,
+        pair: ClearancePair::SelfCollision {
+            first: 0,
+            second: 0,
+        },
+    }; BATCH];
+    let mut held = 0;
+    scan(
         model,
         world,
         obstacles,
         || best.get().distance,
-        |distance, pair| {
-            best.set(Clearance {
-                distance,
-                pair: Some(pair),
-            });
+        |found, pair| {
+            match found {
+                Found::Exact(distance) => best.set(Clearance {
+                    distance,
+                    pair: Some(pair),
+                }),
+                Found::Bound(bound) => {
+                    if held == BATCH {
+                        let mut b = best.get();
+                        drain(world, obstacles, &mut batch, &mut held, &mut b);
+                        best.set(b);
+                    }
+                    batch[held] = Candidate { bound, pair };
+                    held += 1;
+                }
+            }
             true
         },
     );
-    Ok(best.get())
+    let mut b = best.get();
+    drain(world, obstacles, &mut batch, &mut held, &mut b);
+    Ok(b)
 }
 
-/// Whether the clearance is at least `threshold`: stops at the first pair below it and skips
-/// every pair whose bounding spheres are `threshold` apart, so an admissible state costs
-/// little more than its broad phase. A NaN threshold is never met.
+/// Whether the clearance is at least `threshold`: stops at the first pair below it, and
+/// computes exactly only the pairs whose bounds do not clear it, so an admissible state
+/// costs little more than its bounds. A NaN threshold is never met.
 pub fn clearance_at_least<const N: usize, const C: usize>(
     model: &CollisionModel<C>,
     poses: &LinkPoses<N>,
@@ -253,18 +364,23 @@ pub fn clearance_at_least<const N: usize, const C: usize>(
     threshold: f64,
 ) -> Result<bool, GeometryError> {
     let world = world_cores(model, poses)?;
+    let world = &world[..model.len()];
     if threshold.is_nan() {
         return Ok(false);
     }
     let mut ok = true;
-    for_each_pair(
+    scan(
         model,
-        &world[..model.len()],
+        world,
         obstacles,
         || threshold,
-        |_, _| {
-            ok = false;
-            false
+        |found, pair| {
+            let below = match found {
+                Found::Exact(_) => true,
+                Found::Bound(_) => exact(world, obstacles, pair) < threshold,
+            };
+            ok = !below;
+            ok
         },
     );
     Ok(ok)

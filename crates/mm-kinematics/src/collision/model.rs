@@ -91,10 +91,16 @@ impl<const N: usize> LinkPoses<N> {
             translation: Vector3::new(pose.x, pose.y, 0.0),
         };
         let [mx, my, mz] = cart.mount.xyz;
-        let mount = RigidTransform::from_xyz_rpy(
-            [mx, my, cart.mount_height + mz],
-            [0.0, 0.0, cart.mount.yaw],
-        );
+        // As `MobileManipulator::new` builds it, with one sin_cos instead of rpy's three.
+        let (sy, cy) = if cart.mount.yaw == 0.0 {
+            (0.0, 1.0)
+        } else {
+            sin_cos(cart.mount.yaw)
+        };
+        let mount = RigidTransform {
+            rotation: Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0),
+            translation: Vector3::new(mx, my, cart.mount_height + mz),
+        };
         let mut links = [RigidTransform::IDENTITY; N];
         let tip = mounted.link_poses_from(&cart_pose, q, &mut links);
         Self {
@@ -247,19 +253,29 @@ impl<const C: usize> CollisionModel<C> {
         self.pairs = [0; C];
     }
 
-    /// The self-collision pairs `(i, j)`, `i < j`.
+    /// The self-collision pairs `(i, j)`, `i < j`, in order.
     pub fn self_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        (0..self.len).flat_map(move |i| {
-            (i + 1..self.len)
-                .filter(move |&j| self.pairs[i] & (1 << j) != 0)
-                .map(move |j| (i, j))
-        })
+        self.pairs[..self.len]
+            .iter()
+            .enumerate()
+            .flat_map(|(i, &mask)| SetBits(mask).map(move |j| (i, j)))
     }
+}
 
-    /// The pair mask of shape `i` (bit `j`: check against shape `j > i`).
+/// The indices of the set bits of a mask, lowest first.
+struct SetBits(u64);
+
+impl Iterator for SetBits {
+    type Item = usize;
+
     #[inline]
-    pub(crate) fn pair_mask(&self, i: usize) -> u64 {
-        self.pairs[i]
+    fn next(&mut self) -> Option<usize> {
+        if self.0 == 0 {
+            return None;
+        }
+        let j = self.0.trailing_zeros() as usize;
+        self.0 &= self.0 - 1;
+        Some(j)
     }
 }
 
