@@ -13,6 +13,10 @@
 use core::hint::black_box;
 use core::panic::PanicInfo;
 
+use mm_kinematics::collision::{
+    clearance, clearance_at_least, iiwa14_collision_model, Capsule, HalfSpace, Obstacle,
+    ObstacleSet, OrientedBox, Sphere,
+};
 use mm_kinematics::{iiwa14, CartPose, RobotState, WheelSpeeds};
 
 /// Forward kinematics of the built-in robot and one cart tick, on inputs the optimiser cannot
@@ -32,7 +36,35 @@ fn exercise() -> f64 {
     let back = robot
         .cart()
         .wheel_speeds_between(CartPose::default(), pose, 0.01);
-    tip.x + tip.y + tip.z + pose.x + back.left
+    tip.x + tip.y + tip.z + pose.x + back.left + collision(&robot, &state)
+}
+
+/// The clearance of the built-in collision model against one obstacle of each kind, held in
+/// caller-owned storage.
+fn collision(robot: &mm_kinematics::MobileManipulator<7>, state: &RobotState<7>) -> f64 {
+    use nalgebra::{Matrix3, Vector3};
+    let model = iiwa14_collision_model::<8>();
+    let mut obstacles = ObstacleSet::<4>::new();
+    let v = |x: f64, y: f64, z: f64| black_box(Vector3::new(x, y, z));
+    let built = [
+        HalfSpace::new(v(0.0, 0.0, 1.0), 0.0).map(Obstacle::from),
+        Sphere::new(v(0.6, 0.0, 1.0), 0.1).map(Obstacle::from),
+        Capsule::new(v(-0.5, 0.5, 0.0), v(-0.5, 0.5, 2.0), 0.1).map(Obstacle::from),
+        OrientedBox::new(v(0.8, 0.0, 0.3), v(0.3, 0.4, 0.3), Matrix3::identity())
+            .map(Obstacle::from),
+    ];
+    for o in built.into_iter().flatten() {
+        let _ = obstacles.push(o);
+    }
+    let poses = robot.link_poses(state);
+    let mut total = 0.0;
+    if let Ok(c) = clearance(&model, &poses, obstacles.as_slice()) {
+        total += c.distance;
+    }
+    if let Ok(true) = clearance_at_least(&model, &poses, obstacles.as_slice(), black_box(0.05)) {
+        total += 1.0;
+    }
+    total
 }
 
 /// One tick of each solver on the paper's circle, from home.
