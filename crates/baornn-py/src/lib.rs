@@ -8,11 +8,13 @@ use pyo3::prelude::*;
 
 mod args;
 mod controller;
+mod obstacles;
 mod robot;
 mod solver;
 mod trajectory;
 
 pub use controller::{track, PyController, PyRun, PyStepResult};
+pub use obstacles::{clearance, iiwa14_collision_shapes, PyBox, PyCapsule, PyHalfSpace, PySphere};
 pub use robot::{iiwa14, PyDiffDriveCart, PyMobileManipulator, CAPACITY};
 pub use solver::{SOLVERS, SWARM_CAPACITY};
 pub use trajectory::{paper_trajectories, PyTrajectory};
@@ -40,5 +42,11 @@ fn _baornn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(iiwa14, m)?)?;
     m.add_function(wrap_pyfunction!(paper_trajectories, m)?)?;
     m.add_function(wrap_pyfunction!(track, m)?)?;
+    m.add_class::<PySphere>()?;
+    m.add_class::<PyCapsule>()?;
+    m.add_class::<PyBox>()?;
+    m.add_class::<PyHalfSpace>()?;
+    m.add_function(wrap_pyfunction!(clearance, m)?)?;
+    m.add_function(wrap_pyfunction!(iiwa14_collision_shapes, m)?)?;
     Ok(())
 }

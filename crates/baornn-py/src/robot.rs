@@ -490,6 +490,29 @@ impl PyMobileManipulator {
             .all(|(j, &q)| q >= j.lower - tol && q <= j.upper + tol))
     }
 
+    /// The smallest signed distance (m) between the robot at `state` and `obstacles`: see
+    /// `baornn.clearance`, which this calls.
+    #[pyo3(signature = (state, obstacles, robot_shapes=None, self_pairs=None, return_pair=false))]
+    fn clearance<'py>(
+        &self,
+        py: Python<'py>,
+        state: &Bound<'py, PyAny>,
+        obstacles: &Bound<'py, PyAny>,
+        robot_shapes: Option<&Bound<'py, PyAny>>,
+        self_pairs: Option<&Bound<'py, PyAny>>,
+        return_pair: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        crate::obstacles::clearance_of(
+            py,
+            self,
+            state,
+            obstacles,
+            robot_shapes,
+            self_pairs,
+            return_pair,
+        )
+    }
+
     /// Benchmark hook: evaluates `forward(state)` `n` times in Rust and returns the seconds
     /// taken, the reference for the Python call overhead.
     fn _timed_forward(&self, state: &Bound<'_, PyAny>, n: u32) -> PyResult<f64> {

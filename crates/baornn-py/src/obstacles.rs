@@ -1,0 +1,498 @@
+//! `Sphere`, `Capsule`, `Box`, `HalfSpace` and `clearance`: obstacles and the robot's
+//! clearance to them, wrapping `mm_kinematics::collision`.
+//!
+//! The classes are frozen values (compare with `==`, pickle, print); every constructor
+//! checks its arguments and raises `ValueError` naming the one at fault.
+
+use std::sync::OnceLock;
+
+use mm_kinematics::collision::{
+    self as geo, iiwa14_collision_model, Body, ClearancePair, CollisionModel, GeometryError,
+    GeometryField, LinkGeometry, Obstacle,
+};
+use mm_kinematics::SerialChain;
+use nalgebra::{Matrix3, Vector3};
+use pyo3::prelude::*;
+use pyo3::types::{PyString, PyTuple};
+
+use crate::args::{finite, read_matrix, read_vector, type_error, value_error};
+use crate::robot::{PyMobileManipulator, CAPACITY};
+
+/// Shape capacity of a Python collision model.
+pub const SHAPE_CAPACITY: usize = 64;
+
+/// `ValueError` naming the constructor argument a [`GeometryError`] is about.
+fn geometry_error(e: GeometryError) -> PyErr {
+    let name = match e {
+        GeometryError::NonFinite { field, .. } => field.name(),
+        GeometryError::NegativeRadius { .. } => GeometryField::Radius.name(),
+        GeometryError::NonPositiveHalfExtent { .. } => GeometryField::HalfExtents.name(),
+        GeometryError::NonUnitNormal { .. } => GeometryField::Normal.name(),
+        GeometryError::NonOrthonormalRotation { .. } => GeometryField::Rotation.name(),
+        GeometryError::NoSuchLink { .. } | GeometryError::Full { .. } => "robot_shapes",
+        GeometryError::NoSuchShape { .. } | GeometryError::AdjacentPair { .. } => "self_pairs",
+        GeometryError::ModelMismatch { .. } => "robot",
+    };
+    value_error(name, e)
+}
+
+fn vec3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector3<f64>> {
+    let mut v = [0.0; 3];
+    read_vector(obj, name, &mut v)?;
+    Ok(Vector3::from(v))
+}
+
+fn tuple3(v: Vector3<f64>) -> (f64, f64, f64) {
+    (v.x, v.y, v.z)
+}
+
+/// A ball of `radius` (m, ≥ 0) around `center` (3,).
+#[pyclass(name = "Sphere", module = "baornn", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PySphere {
+    pub(crate) inner: geo::Sphere,
+}
+
+#[pymethods]
+impl PySphere {
+    #[new]
+    fn new(center: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        let center = vec3(center, "center")?;
+        let inner = geo::Sphere::new(center, radius).map_err(geometry_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Centre, m.
+    #[getter]
+    fn center(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.center())
+    }
+
+    /// Radius, m.
+    #[getter]
+    fn radius(&self) -> f64 {
+        self.inner.radius()
+    }
+
+    fn __getnewargs__(&self) -> ((f64, f64, f64), f64) {
+        (self.center(), self.radius())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Sphere(center={:?}, radius={})",
+            self.center(),
+            self.radius()
+        )
+    }
+}
+
+/// The points within `radius` (m, ≥ 0) of the segment from `a` to `b` (a pillar, a pipe;
+/// `a == b` is a sphere).
+#[pyclass(name = "Capsule", module = "baornn", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PyCapsule {
+    pub(crate) inner: geo::Capsule,
+}
+
+#[pymethods]
+impl PyCapsule {
+    #[new]
+    fn new(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        let a = vec3(a, "a")?;
+        let b = vec3(b, "b")?;
+        let inner = geo::Capsule::new(a, b, radius).map_err(geometry_error)?;
+        Ok(Self { inner })
+    }
+
+    /// First end of the core segment, m.
+    #[getter]
+    fn a(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.a())
+    }
+
+    /// Second end of the core segment, m.
+    #[getter]
+    fn b(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.b())
+    }
+
+    /// Radius, m.
+    #[getter]
+    fn radius(&self) -> f64 {
+        self.inner.radius()
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn __getnewargs__(&self) -> ((f64, f64, f64), (f64, f64, f64), f64) {
+        (self.a(), self.b(), self.radius())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Capsule(a={:?}, b={:?}, radius={})",
+            self.a(),
+            self.b(),
+            self.radius()
+        )
+    }
+}
+
+type Rows = ((f64, f64, f64), (f64, f64, f64), (f64, f64, f64));
+
+/// A solid box: `center` (3,), `half_extents` (3,, each > 0) along its own axes, and
+/// `rotation` (3, 3), whose columns are those axes in the world (orthonormal within 1e-6;
+/// None: axis-aligned).
+#[pyclass(name = "Box", module = "baornn", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PyBox {
+    pub(crate) inner: geo::OrientedBox,
+}
+
+#[pymethods]
+impl PyBox {
+    #[new]
+    #[pyo3(signature = (center, half_extents, rotation=None))]
+    fn new(
+        center: &Bound<'_, PyAny>,
+        half_extents: &Bound<'_, PyAny>,
+        rotation: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let center = vec3(center, "center")?;
+        let half_extents = vec3(half_extents, "half_extents")?;
+        let rotation = match rotation {
+            None => Matrix3::identity(),
+            Some(r) if r.is_none() => Matrix3::identity(),
+            Some(r) => {
+                let (rows, values) = read_matrix(r, "rotation", 3)?;
+                if rows != 3 {
+                    return Err(value_error(
+                        "rotation",
+                        format!("expected shape (3, 3), got ({rows}, 3)"),
+                    ));
+                }
+                Matrix3::from_row_slice(&values)
+            }
+        };
+        let inner =
+            geo::OrientedBox::new(center, half_extents, rotation).map_err(geometry_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Centre, m.
+    #[getter]
+    fn center(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.center())
+    }
+
+    /// Half the edge lengths along the box's axes, m.
+    #[getter]
+    fn half_extents(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.half_extents())
+    }
+
+    /// The box's axes as the columns of a rotation matrix, as three rows.
+    #[getter]
+    fn rotation(&self) -> Rows {
+        let r = self.inner.rotation();
+        let row = |i: usize| (r[(i, 0)], r[(i, 1)], r[(i, 2)]);
+        (row(0), row(1), row(2))
+    }
+
+    fn __getnewargs__(&self) -> ((f64, f64, f64), (f64, f64, f64), Rows) {
+        (self.center(), self.half_extents(), self.rotation())
+    }
+
+    fn __repr__(&self) -> String {
+        let center = self.center();
+        let half = self.half_extents();
+        if self.inner.rotation() == Matrix3::identity() {
+            format!("Box(center={center:?}, half_extents={half:?})")
+        } else {
+            format!(
+                "Box(center={center:?}, half_extents={half:?}, rotation={:?})",
+                self.rotation()
+            )
+        }
+    }
+}
+
+/// The solid side of a plane (a floor, a wall): `normal` (3,, unit length within 1e-9)
+/// points to the free side, where `normal · x ≥ offset` (m).
+#[pyclass(name = "HalfSpace", module = "baornn", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PyHalfSpace {
+    pub(crate) inner: geo::HalfSpace,
+}
+
+#[pymethods]
+impl PyHalfSpace {
+    #[new]
+    fn new(normal: &Bound<'_, PyAny>, offset: f64) -> PyResult<Self> {
+        let normal = vec3(normal, "normal")?;
+        finite("offset", offset)?;
+        let inner = geo::HalfSpace::new(normal, offset).map_err(geometry_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Unit normal towards the free side.
+    #[getter]
+    fn normal(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.normal())
+    }
+
+    /// Offset of the plane along the normal, m.
+    #[getter]
+    fn offset(&self) -> f64 {
+        self.inner.offset()
+    }
+
+    fn __getnewargs__(&self) -> ((f64, f64, f64), f64) {
+        (self.normal(), self.offset())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "HalfSpace(normal={:?}, offset={})",
+            self.normal(),
+            self.offset()
+        )
+    }
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "object".to_owned())
+}
+
+/// The obstacles of a Python iterable of `Sphere`, `Capsule`, `Box` and `HalfSpace`.
+pub(crate) fn read_obstacles(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Obstacle>> {
+    if obj.is_instance_of::<PyString>() {
+        return Err(type_error(name, "expected a list of obstacles, got str"));
+    }
+    let iter = obj.try_iter().map_err(|_| {
+        type_error(
+            name,
+            format!("expected a list of obstacles, got {}", type_name(obj)),
+        )
+    })?;
+    let mut out = Vec::new();
+    for (i, item) in iter.enumerate() {
+        let item = item?;
+        out.push(read_obstacle(&item).ok_or_else(|| {
+            type_error(
+                &format!("{name}[{i}]"),
+                format!(
+                    "expected a Sphere, Capsule, Box or HalfSpace, got {}",
+                    type_name(&item)
+                ),
+            )
+        })?);
+    }
+    Ok(out)
+}
+
+fn read_obstacle(item: &Bound<'_, PyAny>) -> Option<Obstacle> {
+    if let Ok(s) = item.cast::<PySphere>() {
+        return Some(s.get().inner.into());
+    }
+    if let Ok(c) = item.cast::<PyCapsule>() {
+        return Some(c.get().inner.into());
+    }
+    if let Ok(b) = item.cast::<PyBox>() {
+        return Some(b.get().inner.into());
+    }
+    if let Ok(h) = item.cast::<PyHalfSpace>() {
+        return Some(h.get().inner.into());
+    }
+    None
+}
+
+/// The built-in iiwa14 chain in the Python robot's capacity, built once.
+fn iiwa14_arm() -> &'static SerialChain<CAPACITY> {
+    static ARM: OnceLock<SerialChain<CAPACITY>> = OnceLock::new();
+    ARM.get_or_init(mm_kinematics::iiwa14_chain::<CAPACITY>)
+}
+
+/// A `Body` from a Python link: an int 0..=dof (0 = arm base), "cart" or "tip".
+fn read_body(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Body> {
+    if let Ok(s) = obj.extract::<String>() {
+        return match s.as_str() {
+            "cart" => Ok(Body::Cart),
+            "tip" => Ok(Body::Tip),
+            _ => Err(value_error(
+                name,
+                format!("expected a link index, 'cart' or 'tip', got {s:?}"),
+            )),
+        };
+    }
+    let link: i64 = obj.extract().map_err(|_| {
+        type_error(
+            name,
+            format!(
+                "expected a link index, 'cart' or 'tip', got {}",
+                type_name(obj)
+            ),
+        )
+    })?;
+    usize::try_from(link)
+        .map(Body::Link)
+        .map_err(|_| value_error(name, format!("link index must be >= 0, got {link}")))
+}
+
+/// The collision model: the built-in one for the iiwa14, else the caller's `robot_shapes`.
+fn read_model(
+    robot: &PyMobileManipulator,
+    robot_shapes: Option<&Bound<'_, PyAny>>,
+    self_pairs: Option<&Bound<'_, PyAny>>,
+) -> PyResult<CollisionModel<SHAPE_CAPACITY>> {
+    let dof = robot.inner.dof();
+    let mut model = match robot_shapes.filter(|s| !s.is_none()) {
+        None => {
+            if robot.inner.arm() != iiwa14_arm() {
+                return Err(value_error(
+                    "robot_shapes",
+                    "this robot has no built-in collision model (only the iiwa14 has); pass \
+                     robot_shapes=[(link, Sphere or Capsule), ...]",
+                ));
+            }
+            iiwa14_collision_model::<SHAPE_CAPACITY>()
+        }
+        Some(shapes) => {
+            let mut model = CollisionModel::<SHAPE_CAPACITY>::new(dof);
+            let iter = shapes.try_iter().map_err(|_| {
+                type_error(
+                    "robot_shapes",
+                    "expected a list of (link, Sphere or Capsule)",
+                )
+            })?;
+            for (i, item) in iter.enumerate() {
+                let name = format!("robot_shapes[{i}]");
+                let item = item?;
+                let (link, shape): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item
+                    .extract()
+                    .map_err(|_| type_error(&name, "expected a pair (link, Sphere or Capsule)"))?;
+                let body = read_body(&link, &name)?;
+                let geometry: LinkGeometry = if let Ok(s) = shape.cast::<PySphere>() {
+                    s.get().inner.into()
+                } else if let Ok(c) = shape.cast::<PyCapsule>() {
+                    c.get().inner.into()
+                } else {
+                    return Err(type_error(
+                        &name,
+                        format!(
+                            "robot shapes are spheres or capsules, got {}",
+                            type_name(&shape)
+                        ),
+                    ));
+                };
+                model
+                    .push(body, geometry)
+                    .map_err(|e| value_error(&name, e))?;
+            }
+            model
+        }
+    };
+    if let Some(pairs) = self_pairs.filter(|p| !p.is_none()) {
+        model.clear_self_pairs();
+        let iter = pairs
+            .try_iter()
+            .map_err(|_| type_error("self_pairs", "expected a list of (i, j) shape indices"))?;
+        for item in iter {
+            let (i, j): (usize, usize) = item?
+                .extract()
+                .map_err(|_| type_error("self_pairs", "expected pairs (i, j) of shape indices"))?;
+            model.add_self_pair(i, j).map_err(geometry_error)?;
+        }
+    }
+    Ok(model)
+}
+
+/// The shared body of `baornn.clearance` and `MobileManipulator.clearance`.
+pub(crate) fn clearance_of<'py>(
+    py: Python<'py>,
+    robot: &PyMobileManipulator,
+    state: &Bound<'py, PyAny>,
+    obstacles: &Bound<'py, PyAny>,
+    robot_shapes: Option<&Bound<'py, PyAny>>,
+    self_pairs: Option<&Bound<'py, PyAny>>,
+    return_pair: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let s = robot.read_state(state, "state")?;
+    let obstacles = read_obstacles(obstacles, "obstacles")?;
+    let model = read_model(robot, robot_shapes, self_pairs)?;
+    let poses = robot.inner.link_poses(&s);
+    let c = geo::clearance(&model, &poses, &obstacles).map_err(geometry_error)?;
+    if !return_pair {
+        return Ok(c.distance.into_pyobject(py)?.into_any());
+    }
+    let pair = match c.pair {
+        None => py.None().into_bound(py),
+        Some(ClearancePair::Obstacle { shape, obstacle }) => {
+            ("obstacle", shape, obstacle).into_pyobject(py)?.into_any()
+        }
+        Some(ClearancePair::SelfCollision { first, second }) => {
+            ("self", first, second).into_pyobject(py)?.into_any()
+        }
+    };
+    Ok(PyTuple::new(py, [c.distance.into_pyobject(py)?.into_any(), pair])?.into_any())
+}
+
+/// The smallest signed distance (m) between the robot's collision shapes at `state` and the
+/// `obstacles` (and between its self-collision pairs): positive apart, 0 at contact,
+/// negative when overlapping (minus the depth of the deepest point; exact for spheres and
+/// half-spaces). `inf` when there is nothing to check.
+///
+/// The iiwa14 has a built-in conservative model (`iiwa14_collision_shapes()`); any other
+/// robot needs `robot_shapes`, a list of `(link, Sphere or Capsule)` in that link's frame
+/// (link 0 = arm base, i = the link after joint i, or "cart" / "tip"). `self_pairs` replaces
+/// the self-collision pairs by `(i, j)` shape indices (links at least two apart; `[]` for
+/// none; the built-in model checks bodies three or more links apart). With
+/// `return_pair=True`, returns `(distance, pair)`, pair being `("obstacle", shape_index,
+/// obstacle_index)`, `("self", i, j)` or None.
+#[pyfunction]
+#[pyo3(signature = (robot, state, obstacles, robot_shapes=None, self_pairs=None, return_pair=false))]
+pub fn clearance<'py>(
+    py: Python<'py>,
+    robot: &Bound<'py, PyMobileManipulator>,
+    state: &Bound<'py, PyAny>,
+    obstacles: &Bound<'py, PyAny>,
+    robot_shapes: Option<&Bound<'py, PyAny>>,
+    self_pairs: Option<&Bound<'py, PyAny>>,
+    return_pair: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    clearance_of(
+        py,
+        robot.get(),
+        state,
+        obstacles,
+        robot_shapes,
+        self_pairs,
+        return_pair,
+    )
+}
+
+/// The built-in iiwa14 collision model as `(link, Capsule)` pairs in link coordinates (the
+/// capsules of Drake's primitive cylinders, links 0-5, and of its wrist spheres, links 6-7,
+/// each radius padded by 1 cm), for drawing or as a start for `robot_shapes`.
+#[pyfunction]
+pub fn iiwa14_collision_shapes() -> Vec<(usize, PyCapsule)> {
+    iiwa14_collision_model::<SHAPE_CAPACITY>()
+        .shapes()
+        .iter()
+        .map(|s| {
+            let link = match s.body {
+                Body::Link(i) => i,
+                Body::Cart | Body::Tip => 0,
+            };
+            (
+                link,
+                PyCapsule {
+                    inner: s.geometry.capsule(),
+                },
+            )
+        })
+        .collect()
+}
