@@ -1,4 +1,4 @@
-//! The clearance of the built-in iiwa14 collision model (8 capsules, 15 self-collision
+//! The clearance of the built-in iiwa14 collision model (8 capsules, 10 self-collision
 //! pairs) against the eight obstacles of [`eight_obstacles`], world poses included:
 //! `clearance/iiwa14_8_obstacles` (the exact smallest distance and its pair),
 //! `clearance/iiwa14_8_obstacles_at_least` (the admissibility test against a 5 cm margin a

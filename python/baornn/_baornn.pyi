@@ -115,10 +115,111 @@ class MobileManipulator:
     def home(self) -> FloatArray:
         """The initial state (m + 3,)."""
     def within_limits(self, state: ArrayLike, tol: float = 1e-12) -> bool: ...
+    @overload
+    def clearance(
+        self,
+        state: ArrayLike,
+        obstacles: Sequence[Obstacle],
+        robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+        self_pairs: Sequence[tuple[int, int]] | None = None,
+        return_pair: Literal[False] = False,
+    ) -> float:
+        """Smallest signed distance (m) to `obstacles`; see `baornn.clearance`."""
+    @overload
+    def clearance(
+        self,
+        state: ArrayLike,
+        obstacles: Sequence[Obstacle],
+        robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+        self_pairs: Sequence[tuple[int, int]] | None = None,
+        *,
+        return_pair: Literal[True],
+    ) -> tuple[float, ClearancePair | None]: ...
     def _timed_forward(self, state: ArrayLike, n: int) -> float: ...
 
 def iiwa14(cart: DiffDriveCart | None = None) -> MobileManipulator:
     """The KUKA LBR iiwa 14 R820 on `cart` (default cart if None)."""
+
+Vec3 = Union[ArrayLike, tuple[float, float, float]]
+
+class Sphere:
+    """A ball of `radius` (m, >= 0) around `center`. Frozen; compares with ==, pickles."""
+
+    def __init__(self, center: Vec3, radius: float) -> None: ...
+    @property
+    def center(self) -> tuple[float, float, float]: ...
+    @property
+    def radius(self) -> float: ...
+
+class Capsule:
+    """The points within `radius` (m, >= 0) of the segment `a`–`b` (a == b: a sphere)."""
+
+    def __init__(self, a: Vec3, b: Vec3, radius: float) -> None: ...
+    @property
+    def a(self) -> tuple[float, float, float]: ...
+    @property
+    def b(self) -> tuple[float, float, float]: ...
+    @property
+    def radius(self) -> float: ...
+
+class Box:
+    """A solid box: `center`, `half_extents` (each > 0) along its axes, `rotation` (3, 3)
+    whose columns are the axes in the world (orthonormal within 1e-6; None: axis-aligned)."""
+
+    def __init__(
+        self, center: Vec3, half_extents: Vec3, rotation: ArrayLike | None = None
+    ) -> None: ...
+    @property
+    def center(self) -> tuple[float, float, float]: ...
+    @property
+    def half_extents(self) -> tuple[float, float, float]: ...
+    @property
+    def rotation(
+        self,
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]: ...
+
+class HalfSpace:
+    """The solid side of a plane; the free side is normal · x >= offset (`normal` unit
+    length within 1e-9). A floor at z = 0: HalfSpace((0, 0, 1), 0)."""
+
+    def __init__(self, normal: Vec3, offset: float) -> None: ...
+    @property
+    def normal(self) -> tuple[float, float, float]: ...
+    @property
+    def offset(self) -> float: ...
+
+Obstacle = Union[Sphere, Capsule, Box, HalfSpace]
+Link = Union[int, Literal["cart", "tip"]]
+ClearancePair = Union[tuple[Literal["obstacle"], int, int], tuple[Literal["self"], int, int]]
+
+@overload
+def clearance(
+    robot: MobileManipulator,
+    state: ArrayLike,
+    obstacles: Sequence[Obstacle],
+    robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+    self_pairs: Sequence[tuple[int, int]] | None = None,
+    return_pair: Literal[False] = False,
+) -> float:
+    """Smallest signed distance (m) between the robot's collision shapes at `state` and the
+    obstacles (and its self-collision pairs): > 0 apart, 0 at contact, < 0 overlapping; inf
+    when there is nothing to check. The iiwa14 has a built-in model; other robots need
+    `robot_shapes` [(link, Sphere or Capsule)] in link coordinates (0 = arm base, i = link
+    after joint i, "cart", "tip"). `self_pairs` replaces the self-collision pairs ([] for
+    none)."""
+
+@overload
+def clearance(
+    robot: MobileManipulator,
+    state: ArrayLike,
+    obstacles: Sequence[Obstacle],
+    robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+    self_pairs: Sequence[tuple[int, int]] | None = None,
+    *,
+    return_pair: Literal[True],
+) -> tuple[float, ClearancePair | None]: ...
+def iiwa14_collision_shapes() -> list[tuple[int, Capsule]]:
+    """The built-in iiwa14 collision model as (link, Capsule) pairs in link coordinates."""
 
 class Trajectory:
     """A reference path x_r(t), world frame, metres."""

@@ -449,7 +449,7 @@ pub(crate) fn clearance_of<'py>(
 /// robot needs `robot_shapes`, a list of `(link, Sphere or Capsule)` in that link's frame
 /// (link 0 = arm base, i = the link after joint i, or "cart" / "tip"). `self_pairs` replaces
 /// the self-collision pairs by `(i, j)` shape indices (links at least two apart; `[]` for
-/// none; the built-in model checks bodies three or more links apart). With
+/// none; the built-in model checks bodies four or more links apart). With
 /// `return_pair=True`, returns `(distance, pair)`, pair being `("obstacle", shape_index,
 /// obstacle_index)`, `("self", i, j)` or None.
 #[pyfunction]

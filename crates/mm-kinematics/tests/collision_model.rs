@@ -232,13 +232,35 @@ fn builtin_self_pairs_are_clear_at_home_and_neighbours_would_not_be() {
     let robot: MobileManipulator<7> = iiwa14();
     let model = iiwa14_collision_model::<8>();
     let pairs: Vec<_> = model.self_pairs().collect();
-    // Bodies three or more links apart among links 0..=7: 5 + 4 + 3 + 2 + 1.
-    assert_eq!(pairs.len(), 15);
+    // Bodies four or more links apart among links 0..=7: 4 + 3 + 2 + 1.
+    assert_eq!(pairs.len(), 10);
+    assert!(pairs.iter().all(|&(i, j)| j - i >= 4));
     let poses = robot.link_poses(&robot.home());
     let c = clearance(&model, &poses, &[]).unwrap();
-    assert!(c.distance > 0.0, "{c:?}");
-    // Two links apart, the elbow and the wrist capsules overlap even when stretched out,
-    // which is why the built-in pairs start at three.
+    assert!(c.distance > 0.2, "{c:?}");
+    // The figures of the built-in model's docs: three apart, links 1 and 4 are 5.6 cm
+    // apart at home, and about 16 % of random joint vectors overlap (four apart: 0.6 %).
+    let mut three = iiwa14_collision_model::<8>();
+    three.add_self_pairs_with_gap(3);
+    let c3 = clearance(&three, &poses, &[]).unwrap();
+    assert!((c3.distance - 0.0557).abs() < 5e-4, "{c3:?}");
+    assert_eq!(
+        c3.pair,
+        Some(ClearancePair::SelfCollision {
+            first: 1,
+            second: 4
+        })
+    );
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(14);
+    let (mut over3, mut over4) = (0, 0);
+    for _ in 0..4000 {
+        let poses = robot.link_poses(&random_state(&robot, &mut rng));
+        over3 += usize::from(clearance(&three, &poses, &[]).unwrap().distance < 0.0);
+        over4 += usize::from(clearance(&model, &poses, &[]).unwrap().distance < 0.0);
+    }
+    assert!((500..800).contains(&over3), "{over3} of 4000");
+    assert!(over4 < 60, "{over4} of 4000");
+    // Two links apart, the elbow and the wrist capsules overlap even when stretched out.
     let mut two = iiwa14_collision_model::<8>();
     two.clear_self_pairs();
     two.add_self_pairs_with_gap(2);

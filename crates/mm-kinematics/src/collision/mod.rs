@@ -142,7 +142,7 @@ struct Candidate {
 }
 
 /// Candidates held before the closest-bound-first pass (64: the built-in model's 8 shapes
-/// against 4 capsules or boxes, and its 15 self pairs, fit in one round).
+/// against 4 capsules or boxes, and its 10 self pairs, fit in one round).
 const BATCH: usize = 64;
 
 /// What the scan found for a pair.

@@ -329,9 +329,14 @@ pub const IIWA14_SHAPES: usize = 8;
 /// primitive collision cylinder ([`IIWA14_DRAKE_CYLINDERS`]), which contains that cylinder;
 /// for links 6–7, where Drake uses meshes, the capsules of [`IIWA14_WRIST_CAPSULES`], which
 /// contain Drake's collision spheres of those links; every radius then grows by
-/// [`IIWA14_PADDING`]. The self-collision pairs are those of bodies at least three links
-/// apart (two apart, the elbow and wrist capsules overlap even with the arm stretched out);
-/// none touches at the home pose.
+/// [`IIWA14_PADDING`].
+///
+/// The self-collision pairs are those of bodies at least four links apart (10 pairs). Two
+/// apart, the elbow's and the wrist's capsules overlap even with the arm stretched out;
+/// three apart, links 1 and 4 are 5.6 cm apart at the home pose and 16 % of uniformly random
+/// joint vectors overlap somewhere (padded capsules are fat at the joints), which would
+/// make most margins infeasible; four apart, the home pose has 23 cm and 0.6 % of random
+/// joint vectors overlap. Add pairs with [`CollisionModel::add_self_pair`] for more.
 ///
 /// The cart is not in it: [`default_cart_footprint`] gives a shape to add on
 /// [`Body::Cart`] (it reaches the ground, so keep floors out of such a model's obstacles).
@@ -352,7 +357,7 @@ pub fn iiwa14_collision_model<const C: usize>() -> CollisionModel<C> {
         let capsule = Capsule::new(a.into(), b.into(), radius + IIWA14_PADDING);
         let _ = model.push(Body::Link(link), capsule.expect("built-in data is valid"));
     }
-    model.add_self_pairs_with_gap(3);
+    model.add_self_pairs_with_gap(4);
     model
 }
 
