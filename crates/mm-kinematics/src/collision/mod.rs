@@ -15,19 +15,26 @@
 //! far (or the threshold); it is a true lower bound, so the result is unchanged by it.
 //!
 //! ```
-//! use mm_kinematics::collision::{clearance, iiwa14_collision_model, HalfSpace, Obstacle, Sphere};
+//! use mm_kinematics::collision::{
+//!     clearance, clearance_at_least, iiwa14_collision_model, ClearancePair, HalfSpace, Obstacle,
+//!     Sphere,
+//! };
 //! use mm_kinematics::iiwa14;
 //! use nalgebra::Vector3;
 //!
 //! let robot = iiwa14::<7>();
 //! let model = iiwa14_collision_model::<8>();
 //! let obstacles = [
-//!     Obstacle::from(HalfSpace::new(Vector3::z(), 0.0)?),
+//!     Obstacle::from(HalfSpace::new(Vector3::z(), 0.1)?), // a floor 10 cm up
 //!     Obstacle::from(Sphere::new(Vector3::new(0.6, 0.0, 1.0), 0.1)?),
 //! ];
 //! let poses = robot.link_poses(&robot.home());
 //! let c = clearance(&model, &poses, &obstacles)?;
-//! assert!(c.distance > 0.3 && c.distance < 0.5);
+//! // Arm straight up: the lowest shape, link 0's capsule, is 0.136 m above that floor.
+//! assert!((c.distance - 0.136).abs() < 1e-12);
+//! assert_eq!(c.pair, Some(ClearancePair::Obstacle { shape: 0, obstacle: 0 }));
+//! // What a solver asks of each candidate.
+//! assert!(clearance_at_least(&model, &poses, &obstacles, 0.05)?);
 //! # Ok::<(), mm_kinematics::GeometryError>(())
 //! ```
 
