@@ -9,6 +9,7 @@
 //! - [`MobileManipulator`]: arm and base together, F(Θ) = [x̄, ȳ, 0]ᵀ + Rz(ψ̄)·(mount·f(θ))
 //!   (eq. 2, whose mount is the cart height L).
 //! - [`iiwa14()`]: the KUKA LBR iiwa 14 R820 on the default cart, built in.
+//! - [`collision`]: obstacles, the robot's collision model and the clearance between them.
 //! - With the `urdf` feature (default), chains are read from URDF by base and tip link.
 //!
 //! The core is `#![no_std]` and never allocates; fixed capacities are const generics.
@@ -26,6 +27,7 @@
 pub mod base;
 pub mod cart;
 pub mod chain;
+pub mod collision;
 pub mod error;
 pub mod iiwa14;
 pub mod joint;
@@ -37,6 +39,7 @@ pub mod urdf;
 pub use base::{Base, BaseCommand, BodyVelocity, MecanumWheels, OmniBase};
 pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, WheelSpeeds};
 pub use chain::{ChainBuilder, SerialChain};
+pub use collision::{GeometryError, Obstacle};
 pub use error::{Field, ModelError};
 pub use iiwa14::{iiwa14, iiwa14_chain, IIWA14_DOF, IIWA14_JOINT_NAMES};
 pub use joint::{Joint, JointKind};

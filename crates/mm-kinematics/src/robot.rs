@@ -6,6 +6,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use crate::base::Base;
 use crate::cart::{CartPose, DiffDriveCart};
 use crate::chain::SerialChain;
+use crate::collision::LinkPoses;
 use crate::error::{Field, ModelError};
 use crate::math::{sin_cos, RigidTransform};
 
@@ -227,6 +228,12 @@ impl<const N: usize> MobileManipulator<N> {
             *p = planar_to_world(state.cart, sc, *p);
         }
         n + 1
+    }
+
+    /// World poses of the base, the arm base, every link and the tip, for collision checking
+    /// (see [`collision`](crate::collision)).
+    pub fn link_poses(&self, state: &RobotState<N>) -> LinkPoses<N> {
+        LinkPoses::compute(&self.mount, &self.mounted, state.cart, &state.q)
     }
 
     /// Tip position and its 3 × (m + b) Jacobian with respect to the joints and the `b`
