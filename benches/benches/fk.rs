@@ -25,8 +25,8 @@ struct KRobot {
 
 impl KRobot {
     fn load(robot: &MobileManipulator<7>) -> Self {
-        let path =
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/urdf/iiwa14_drake.urdf");
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../crates/mm-kinematics/tests/data/urdf/iiwa14_drake.urdf");
         let tree = k::Chain::<f64>::from_urdf_file(&path)
             .unwrap_or_else(|e| panic!("fk/k_crate needs {}: {e}", path.display()));
         let end = tree

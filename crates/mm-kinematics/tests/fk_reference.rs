@@ -1,9 +1,9 @@
 //! Forward kinematics of chains read from real URDF files against pinocchio's numbers
-//! (`../shared/reference/fk_reference.json`, an independent implementation).
+//! (`tests/data/reference/fk_reference.json`, an independent implementation).
 #![cfg(feature = "urdf")]
 
-#[path = "data/shared_dir.rs"]
-mod shared_dir;
+#[path = "data/paths.rs"]
+mod paths;
 
 use mm_kinematics::UrdfChain;
 use nalgebra::Vector3;
@@ -26,10 +26,7 @@ fn numbers(v: &Value, what: &str) -> Vec<f64> {
 
 #[test]
 fn chains_match_pinocchio() {
-    let Some(shared) = shared_dir::shared_dir("chains_match_pinocchio") else {
-        return;
-    };
-    let path = shared.join("reference/fk_reference.json");
+    let path = paths::reference("fk_reference.json");
     let text = std::fs::read_to_string(&path).expect("fk_reference.json is readable");
     let json: Value = serde_json::from_str(&text).expect("fk_reference.json is JSON");
     let cases = json["cases"].as_array().expect("`cases` is an array");
@@ -54,7 +51,7 @@ fn chains_match_pinocchio() {
         let base = case["base"].as_str().expect("base");
         let tip = case["tip"].as_str().expect("tip");
         let ctx = format!("{file} {base} -> {tip}");
-        let arm = UrdfChain::<N>::from_file(shared.join("urdf").join(file), base, tip)
+        let arm = UrdfChain::<N>::from_file(paths::urdf(file), base, tip)
             .unwrap_or_else(|e| panic!("{ctx}: {e}"));
 
         let names: Vec<&str> = case["joints"]

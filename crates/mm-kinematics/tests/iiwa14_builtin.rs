@@ -2,8 +2,8 @@
 //! URDF it was transcribed from.
 #![cfg(feature = "urdf")]
 
-#[path = "data/shared_dir.rs"]
-mod shared_dir;
+#[path = "data/paths.rs"]
+mod paths;
 
 use mm_kinematics::{iiwa14_chain, SerialChain, UrdfChain, IIWA14_JOINT_NAMES};
 use rand::{RngExt, SeedableRng};
@@ -11,17 +11,14 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 const SAMPLES: usize = 20_000;
 
-fn parsed(test: &str) -> Option<UrdfChain<7>> {
-    let shared = shared_dir::shared_dir(test)?;
-    let file = shared.join("urdf/iiwa14_drake.urdf");
-    Some(UrdfChain::from_file(&file, "base", "iiwa_link_ee").unwrap_or_else(|e| panic!("{e}")))
+fn parsed() -> UrdfChain<7> {
+    let file = paths::urdf("iiwa14_drake.urdf");
+    UrdfChain::from_file(&file, "base", "iiwa_link_ee").unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
 fn names_limits_and_velocities_match_the_drake_file() {
-    let Some(urdf) = parsed("names_limits_and_velocities_match_the_drake_file") else {
-        return;
-    };
+    let urdf = parsed();
     let builtin: SerialChain<7> = iiwa14_chain();
     assert_eq!(urdf.robot_name, "iiwa14");
     assert_eq!(urdf.joint_names, IIWA14_JOINT_NAMES);
@@ -59,9 +56,7 @@ fn names_limits_and_velocities_match_the_drake_file() {
 
 #[test]
 fn forward_kinematics_matches_the_drake_file() {
-    let Some(urdf) = parsed("forward_kinematics_matches_the_drake_file") else {
-        return;
-    };
+    let urdf = parsed();
     let builtin: SerialChain<7> = iiwa14_chain();
     let (lower, upper) = (builtin.lower(), builtin.upper());
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x0001_1a14);
@@ -96,9 +91,7 @@ fn forward_kinematics_matches_the_drake_file() {
 
 #[test]
 fn builtin_data_is_the_parsed_data() {
-    let Some(urdf) = parsed("builtin_data_is_the_parsed_data") else {
-        return;
-    };
+    let urdf = parsed();
     // Same decimal literals, same arithmetic: the stored chains are bit-identical.
     assert_eq!(urdf.chain, iiwa14_chain::<7>());
 }

@@ -3,8 +3,8 @@
 //! the real Drake iiwa14 file.
 #![cfg(feature = "urdf")]
 
-#[path = "data/shared_dir.rs"]
-mod shared_dir;
+#[path = "data/paths.rs"]
+mod paths;
 
 use std::path::PathBuf;
 
@@ -87,10 +87,10 @@ fn says(e: &UrdfError, parts: &[&str]) {
     }
 }
 
-fn drake_iiwa(test: &str) -> Option<(PathBuf, String)> {
-    let path = shared_dir::shared_dir(test)?.join("urdf/iiwa14_drake.urdf");
+fn drake_iiwa() -> (PathBuf, String) {
+    let path = paths::urdf("iiwa14_drake.urdf");
     let text = std::fs::read_to_string(&path).expect("drake iiwa14 file is readable");
-    Some((path, text))
+    (path, text)
 }
 
 #[test]
@@ -802,10 +802,7 @@ fn trailing_garbage_urdf_rs_would_drop() {
 
 #[test]
 fn bad_number_in_the_real_iiwa_file_names_line_joint_and_token() {
-    let Some((_, text)) = drake_iiwa("bad_number_in_the_real_iiwa_file_names_line_joint_and_token")
-    else {
-        return;
-    };
+    let (_, text) = drake_iiwa();
     let xml = edit(
         &text,
         "<origin rpy=\"1.570796326794897   0 3.141592653589793\" xyz=\"0 0 0.2025\"/>",
@@ -956,9 +953,7 @@ fn two_origin_elements_in_one_joint() {
 
 #[test]
 fn more_movable_joints_than_the_model_holds() {
-    let Some((path, _)) = drake_iiwa("more_movable_joints_than_the_model_holds") else {
-        return;
-    };
+    let (path, _) = drake_iiwa();
     let e = UrdfChain::<6>::from_file(&path, "base", "iiwa_link_ee").expect_err("7 joints in 6");
     match e.kind() {
         UrdfErrorKind::TooManyJoints { capacity, found } => assert_eq!((*capacity, *found), (6, 7)),
@@ -1035,10 +1030,7 @@ fn unexpanded_xacro_element() {
 
 #[test]
 fn unexpanded_xacro_in_the_real_husky_file() {
-    let Some(shared) = shared_dir::shared_dir("unexpanded_xacro_in_the_real_husky_file") else {
-        return;
-    };
-    let path = shared.join("urdf/bad_husky_unexpanded_xacro.urdf");
+    let path = paths::urdf("bad_husky_unexpanded_xacro.urdf");
     let e = UrdfChain::<8>::from_file(&path, "base_link", "imu_link").expect_err("xacro left in");
     assert_eq!(e.file(), Some(path.as_path()));
     let text = std::fs::read_to_string(&path).unwrap();

@@ -3,8 +3,8 @@
 //! are not, and robustness against arbitrarily damaged input.
 #![cfg(feature = "urdf")]
 
-#[path = "data/shared_dir.rs"]
-mod shared_dir;
+#[path = "data/paths.rs"]
+mod paths;
 
 use core::f64::consts::FRAC_PI_2;
 
@@ -92,10 +92,7 @@ fn serial_chain_convenience_constructors() {
         from_str,
         UrdfChain::<4>::from_str(TINY, "base", "tip").unwrap().chain
     );
-    let Some(shared) = shared_dir::shared_dir("serial_chain_convenience_constructors") else {
-        return;
-    };
-    let file = shared.join("urdf/iiwa14_pybullet.urdf");
+    let file = paths::urdf("iiwa14_pybullet.urdf");
     let chain = SerialChain::<7>::from_urdf_file(&file, "lbr_iiwa_link_0", "lbr_iiwa_link_7");
     assert_eq!(chain.unwrap().dof(), 7);
 }
@@ -227,10 +224,7 @@ fn windows_line_endings_keep_line_numbers() {
 
 #[test]
 fn damaged_files_give_errors_not_panics() {
-    let Some(shared) = shared_dir::shared_dir("damaged_files_give_errors_not_panics") else {
-        return;
-    };
-    let text = std::fs::read_to_string(shared.join("urdf/iiwa14_drake.urdf")).unwrap();
+    let text = std::fs::read_to_string(paths::urdf("iiwa14_drake.urdf")).unwrap();
     let parse = |xml: &str| UrdfChain::<8>::from_str(xml, "base", "iiwa_link_ee");
     assert!(parse(&text).is_ok());
 
