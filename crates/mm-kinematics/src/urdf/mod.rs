@@ -1,0 +1,93 @@
+//! Serial chains read from URDF, by base and tip link.
+//!
+//! The file is read twice. A quick-xml pass gives line numbers and the raw text of every
+//! attribute of the top-level `<link>` and `<joint>` elements; the chain is built from that
+//! raw text, because urdf-rs drops unparsable vector tokens (`"1 2 3 abc"` reads as three
+//! numbers), accepts `nan`/`inf`, turns a missing `<limit>` into `[0, 0]`, accepts any root
+//! element and counts namespaced extension elements such as `<drake:joint>` as joints. The
+//! urdf-rs pass then checks the rest of the document against the schema, so a file accepted
+//! here is one the standard Rust URDF parser accepts too.
+//!
+//! ```
+//! use mm_kinematics::UrdfChain;
+//!
+//! let xml = r#"<robot name="two">
+//!   <link name="base"/> <link name="l1"/> <link name="tip"/>
+//!   <joint name="j1" type="revolute">
+//!     <parent link="base"/> <child link="l1"/> <axis xyz="0 0 1"/>
+//!     <limit lower="-1" upper="1" velocity="2"/>
+//!   </joint>
+//!   <joint name="j2" type="fixed">
+//!     <parent link="l1"/> <child link="tip"/> <origin xyz="0.5 0 0"/>
+//!   </joint>
+//! </robot>"#;
+//! let arm = UrdfChain::<4>::from_str(xml, "base", "tip").unwrap();
+//! assert_eq!(arm.joint_names, ["j1"]);
+//! let p = arm.chain.tip_position(&[core::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0]);
+//! assert!((p.y - 0.5).abs() < 1e-12);
+//! ```
+
+use std::path::Path;
+
+use crate::chain::SerialChain;
+
+mod build;
+mod error;
+mod numbers;
+mod scan;
+
+pub use error::{LinkRole, UrdfError, UrdfErrorKind};
+
+/// A chain read from URDF, with the names the file gives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfChain<const N: usize> {
+    /// The kinematic chain, base link frame to tip link frame.
+    pub chain: SerialChain<N>,
+    /// Names of the movable joints, in chain order.
+    pub joint_names: Vec<String>,
+    /// The base link the chain starts at.
+    pub base_link: String,
+    /// The tip link the chain ends at.
+    pub tip_link: String,
+    /// The `name` of the `<robot>` element (empty when absent).
+    pub robot_name: String,
+}
+
+impl<const N: usize> UrdfChain<N> {
+    /// Reads the chain from `base_link` to `tip_link` out of URDF text.
+    pub fn from_str(xml: &str, base_link: &str, tip_link: &str) -> Result<Self, UrdfError> {
+        build::parse_chain(xml, base_link, tip_link).map_err(UrdfError::from)
+    }
+
+    /// Reads the chain from `base_link` to `tip_link` out of a URDF file; errors name the file.
+    pub fn from_file(
+        path: impl AsRef<Path>,
+        base_link: &str,
+        tip_link: &str,
+    ) -> Result<Self, UrdfError> {
+        let path = path.as_ref();
+        let with_file = |kind| UrdfError::in_file(path, kind);
+        let xml = std::fs::read_to_string(path).map_err(|e| {
+            with_file(UrdfErrorKind::Io {
+                message: e.to_string(),
+            })
+        })?;
+        build::parse_chain(&xml, base_link, tip_link).map_err(with_file)
+    }
+}
+
+impl<const N: usize> SerialChain<N> {
+    /// The chain from `base_link` to `tip_link` of URDF text (see [`UrdfChain::from_str`]).
+    pub fn from_urdf_str(xml: &str, base_link: &str, tip_link: &str) -> Result<Self, UrdfError> {
+        UrdfChain::from_str(xml, base_link, tip_link).map(|u| u.chain)
+    }
+
+    /// The chain from `base_link` to `tip_link` of a URDF file (see [`UrdfChain::from_file`]).
+    pub fn from_urdf_file(
+        path: impl AsRef<Path>,
+        base_link: &str,
+        tip_link: &str,
+    ) -> Result<Self, UrdfError> {
+        UrdfChain::from_file(path, base_link, tip_link).map(|u| u.chain)
+    }
+}
