@@ -38,7 +38,11 @@ pub use joint::{Joint, JointKind};
 pub use math::RigidTransform;
 pub use robot::{MobileManipulator, RobotState};
 #[cfg(feature = "urdf")]
-pub use urdf::{LinkRole, UrdfChain, UrdfError, UrdfErrorKind};
+pub use urdf::{
+    BaseDescription, BaseKind, BaseOptions, CollisionGeometry, DiffDriveBase, LinkCollision,
+    LinkRole, MecanumWheels, OmniBase, RobotLink, UrdfChain, UrdfError, UrdfErrorKind, UrdfRobot,
+    WheelRadiusSource,
+};
 
 /// The types most users need.
 pub mod prelude {

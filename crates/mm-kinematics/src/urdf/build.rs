@@ -19,7 +19,18 @@ pub(super) fn parse_chain<const N: usize>(
     tip_link: &str,
 ) -> KindResult<UrdfChain<N>> {
     let doc = scan(xml)?;
-    let path = find_path(&doc, base_link, tip_link)?;
+    chain_of(&doc, xml, base_link, tip_link)
+}
+
+/// The chain from `base_link` to `tip_link` of a scanned document; `xml` is its text, which
+/// urdf-rs checks last.
+pub(super) fn chain_of<const N: usize>(
+    doc: &Document,
+    xml: &str,
+    base_link: &str,
+    tip_link: &str,
+) -> KindResult<UrdfChain<N>> {
+    let path = find_path(doc, base_link, tip_link)?;
 
     // Types first, so that the count below is of joints that could be built.
     let mut movable = 0;
@@ -116,37 +127,17 @@ pub(super) fn parse_chain<const N: usize>(
         joint_names: names,
         base_link: base_link.to_owned(),
         tip_link: tip_link.to_owned(),
-        robot_name: doc.robot_name,
+        robot_name: doc.robot_name.clone(),
     })
 }
 
 /// The joints from `base` down to `tip`, in that order.
-fn find_path<'d>(doc: &'d Document, base: &str, tip: &str) -> KindResult<Vec<&'d RawJoint>> {
-    let mut parent_joint: HashMap<&str, &RawJoint> = HashMap::with_capacity(doc.joints.len());
-    for j in &doc.joints {
-        for (role, element) in [("parent", &j.parent), ("child", &j.child)] {
-            let link = element
-                .as_ref()
-                .and_then(|e| e.get("link"))
-                .unwrap_or_default();
-            if !doc.links.contains_key(link) {
-                return Err(UrdfErrorKind::UndeclaredLink {
-                    line: j.line,
-                    joint: j.name.clone(),
-                    role: role.into(),
-                    link: link.to_owned(),
-                });
-            }
-        }
-        let child = link_of(&j.child);
-        if let Some(first) = parent_joint.insert(child, j) {
-            return Err(UrdfErrorKind::MultipleParents {
-                link: child.to_owned(),
-                first: first.name.clone(),
-                second: j.name.clone(),
-            });
-        }
-    }
+pub(super) fn find_path<'d>(
+    doc: &'d Document,
+    base: &str,
+    tip: &str,
+) -> KindResult<Vec<&'d RawJoint>> {
+    let parent_joint = parent_joints(doc)?;
     for (role, link) in [(LinkRole::Base, base), (LinkRole::Tip, tip)] {
         if !doc.links.contains_key(link) {
             return Err(UrdfErrorKind::UnknownLink {
@@ -178,7 +169,38 @@ fn find_path<'d>(doc: &'d Document, base: &str, tip: &str) -> KindResult<Vec<&'d
     Ok(path)
 }
 
-fn link_of(element: &Option<Element>) -> &str {
+/// Child link → the joint above it, after checking that every joint names declared links and
+/// that no link has two parents.
+pub(super) fn parent_joints(doc: &Document) -> KindResult<HashMap<&str, &RawJoint>> {
+    let mut parent_joint: HashMap<&str, &RawJoint> = HashMap::with_capacity(doc.joints.len());
+    for j in &doc.joints {
+        for (role, element) in [("parent", &j.parent), ("child", &j.child)] {
+            let link = element
+                .as_ref()
+                .and_then(|e| e.get("link"))
+                .unwrap_or_default();
+            if !doc.links.contains_key(link) {
+                return Err(UrdfErrorKind::UndeclaredLink {
+                    line: j.line,
+                    joint: j.name.clone(),
+                    role: role.into(),
+                    link: link.to_owned(),
+                });
+            }
+        }
+        let child = link_of(&j.child);
+        if let Some(first) = parent_joint.insert(child, j) {
+            return Err(UrdfErrorKind::MultipleParents {
+                link: child.to_owned(),
+                first: first.name.clone(),
+                second: j.name.clone(),
+            });
+        }
+    }
+    Ok(parent_joint)
+}
+
+pub(super) fn link_of(element: &Option<Element>) -> &str {
     element
         .as_ref()
         .and_then(|e| e.get("link"))
@@ -186,7 +208,7 @@ fn link_of(element: &Option<Element>) -> &str {
 }
 
 /// Parent link frame to joint frame; identity when `<origin>` is absent.
-fn joint_origin(j: &RawJoint, version: (u32, u32)) -> KindResult<RigidTransform> {
+pub(super) fn joint_origin(j: &RawJoint, version: (u32, u32)) -> KindResult<RigidTransform> {
     let origin = j.origin.as_ref();
     let xyz = optional_numbers::<3>(origin, &j.name, "origin", "xyz")?.unwrap_or_default();
     let rpy = optional_numbers::<3>(origin, &j.name, "origin", "rpy")?;
@@ -230,7 +252,11 @@ fn joint_origin(j: &RawJoint, version: (u32, u32)) -> KindResult<RigidTransform>
 
 /// `(lower, upper, velocity)`; `need_position` for revolute and prismatic joints. A missing
 /// velocity is `+inf` where URDF allows it (URDF 1.2, or no `<limit>` at all).
-fn limits(j: &RawJoint, version: (u32, u32), need_position: bool) -> KindResult<(f64, f64, f64)> {
+pub(super) fn limits(
+    j: &RawJoint,
+    version: (u32, u32),
+    need_position: bool,
+) -> KindResult<(f64, f64, f64)> {
     let limit = j.limit.as_ref();
     let scalar = |attribute: &'static str| -> KindResult<Option<f64>> {
         optional_numbers::<1>(limit, &j.name, "limit", attribute).map(|v| v.map(|[x]| x))

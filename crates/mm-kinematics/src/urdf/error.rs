@@ -298,6 +298,61 @@ pub enum UrdfErrorKind {
         /// urdf-rs's message.
         message: String,
     },
+    /// A number of a link's `<collision>` or `<visual>` is unparsable, of the wrong count,
+    /// NaN or infinite.
+    #[error("line {line}: link \"{link}\" <{element} {attribute}=\"{value}\">: {problem}")]
+    BadGeometry {
+        /// Line of the element.
+        line: usize,
+        /// The link the shape belongs to.
+        link: String,
+        /// The element: `origin`, `cylinder`, `sphere` or `box`.
+        element: String,
+        /// The attribute: `xyz`, `rpy`, `radius`, `length` or `size`.
+        attribute: &'static str,
+        /// The attribute's text.
+        value: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A link's `<collision>` or `<visual>` is incomplete or ambiguous (no `<geometry>`, two
+    /// of them, a size that is not positive).
+    #[error("line {line}: link \"{link}\": {reason}")]
+    InvalidGeometry {
+        /// Line of the `<collision>` or `<visual>` element.
+        line: usize,
+        /// The link.
+        link: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The base kind asked for (differential drive or omnidirectional) needs a parameter the
+    /// file cannot supply: pass it as an option.
+    #[error("{base} base: cannot derive the {what} from the file: {hint}")]
+    BaseNotDerivable {
+        /// The base kind: `differential-drive` or `omnidirectional`.
+        base: &'static str,
+        /// The missing item, for example `wheel radius`.
+        what: &'static str,
+        /// Why, and the option to pass (for example `... ; pass wheel_radius=`).
+        hint: String,
+    },
+    /// A base option given by the caller is out of range.
+    #[error("base option {option} = {value}: {reason}")]
+    InvalidBaseOption {
+        /// The option, as named in [`BaseOptions`](super::BaseOptions).
+        option: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// A base kind name that is none of `auto`, `fixed`, `diff_drive`, `omni`.
+    #[error("unknown base kind \"{kind}\" (expected auto, fixed, diff_drive or omni)")]
+    UnknownBaseKind {
+        /// The name given.
+        kind: String,
+    },
 }
 
 struct XacroSite<'a>(&'a String, &'a String, &'a String);

@@ -31,12 +31,19 @@ use std::path::Path;
 
 use crate::chain::SerialChain;
 
+mod base;
 mod build;
 mod error;
 mod numbers;
+mod robot;
 mod scan;
 
+pub use base::{
+    BaseDescription, BaseKind, BaseOptions, DiffDriveBase, MecanumWheels, OmniBase,
+    WheelRadiusSource,
+};
 pub use error::{LinkRole, UrdfError, UrdfErrorKind};
+pub use robot::{CollisionGeometry, LinkCollision, RobotLink, UrdfRobot};
 
 /// A chain read from URDF, with the names the file gives.
 #[derive(Clone, Debug, PartialEq)]

@@ -26,7 +26,7 @@ impl Site<'_> {
 }
 
 /// Exactly `K` whitespace-separated finite numbers.
-fn parse_numbers<const K: usize>(site: &Site<'_>, value: &str) -> KindResult<[f64; K]> {
+pub(super) fn parse_numbers<const K: usize>(site: &Site<'_>, value: &str) -> KindResult<[f64; K]> {
     let mut out = [0.0; K];
     let mut count = 0;
     for token in value.split_whitespace() {

@@ -40,6 +40,22 @@ pub(super) struct RawJoint {
     pub(super) mimic: Option<Element>,
 }
 
+/// A `<collision>` or `<visual>` of a top-level `<link>`: where it is and what it is, as
+/// written (read into numbers only when a robot description asks for them).
+#[derive(Debug, Default)]
+pub(super) struct RawShape {
+    /// The owning link.
+    pub(super) link: String,
+    pub(super) line: usize,
+    /// `<collision>` (true) or `<visual>`.
+    pub(super) collision: bool,
+    pub(super) origin: Option<Element>,
+    /// The element inside `<geometry>` (`cylinder`, `sphere`, `box`, `mesh`, ...) and its tag.
+    pub(super) geometry: Option<(String, Element)>,
+    /// Line of a second `<origin>`, `<geometry>` or shape element, which makes it ambiguous.
+    pub(super) second: Option<usize>,
+}
+
 /// What the scan keeps of a document.
 #[derive(Debug, Default)]
 pub(super) struct Document {
@@ -49,6 +65,8 @@ pub(super) struct Document {
     /// Link name → line.
     pub(super) links: HashMap<String, usize>,
     pub(super) joints: Vec<RawJoint>,
+    /// Every `<collision>` and `<visual>` of every top-level link, in document order.
+    pub(super) shapes: Vec<RawShape>,
 }
 
 /// Byte offset → line, for offsets that mostly grow.
@@ -158,6 +176,11 @@ pub(super) fn scan(xml: &str) -> KindResult<Document> {
     // Open elements (name, line); the top-level joint being read, if any.
     let mut stack: Vec<(String, usize)> = Vec::new();
     let mut joint: Option<RawJoint> = None;
+    // The top-level link being read, and whether a <collision>/<visual> and its <geometry>
+    // are open in it (with what of them has been seen, to flag a second one).
+    let mut link_open: Option<String> = None;
+    let (mut shape_open, mut geometry_open) = (false, false);
+    let (mut shape_origin_seen, mut geometry_seen) = (false, false);
     let mut seen_root = false;
 
     loop {
@@ -179,6 +202,13 @@ pub(super) fn scan(xml: &str) -> KindResult<Document> {
                     if let Some(j) = joint.take() {
                         finish_joint(j, &mut doc, &mut joint_lines)?;
                     }
+                    link_open = None;
+                }
+                if closed.is_some() && stack.len() == 2 {
+                    (shape_open, shape_origin_seen, geometry_seen) = (false, false, false);
+                }
+                if closed.is_some() && stack.len() == 3 {
+                    geometry_open = false;
                 }
                 continue;
             }
@@ -221,6 +251,9 @@ pub(super) fn scan(xml: &str) -> KindResult<Document> {
                     });
                 }
                 doc.links.insert(link.to_owned(), line);
+                if !is_empty {
+                    link_open = Some(link.to_owned());
+                }
             }
             1 if name == "joint" => {
                 let j = start_joint(&element)?;
@@ -233,6 +266,42 @@ pub(super) fn scan(xml: &str) -> KindResult<Document> {
             2 => {
                 if let Some(j) = joint.as_mut() {
                     add_joint_child(j, &name, element)?;
+                } else if let Some(link) = &link_open {
+                    if name == "collision" || name == "visual" {
+                        doc.shapes.push(RawShape {
+                            link: link.clone(),
+                            line,
+                            collision: name == "collision",
+                            ..RawShape::default()
+                        });
+                        shape_open = !is_empty;
+                    }
+                }
+            }
+            3 if shape_open => {
+                if let Some(shape) = doc.shapes.last_mut() {
+                    match name.as_str() {
+                        "origin" => set_shape_part(shape, &mut shape_origin_seen, line, |s| {
+                            s.origin = Some(element)
+                        }),
+                        "geometry" => {
+                            if geometry_seen {
+                                shape.second.get_or_insert(line);
+                            }
+                            geometry_seen = true;
+                            geometry_open = !is_empty;
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            4 if geometry_open => {
+                if let Some(shape) = doc.shapes.last_mut() {
+                    if shape.geometry.is_some() {
+                        shape.second.get_or_insert(line);
+                    } else {
+                        shape.geometry = Some((name.clone(), element));
+                    }
                 }
             }
             _ => {}
@@ -248,6 +317,21 @@ pub(super) fn scan(xml: &str) -> KindResult<Document> {
         return Err(malformed(lines.line_at(xml.len()), "no root element"));
     }
     Ok(doc)
+}
+
+/// Fills one part of a shape, noting the line of a second one.
+fn set_shape_part(
+    shape: &mut RawShape,
+    seen: &mut bool,
+    line: usize,
+    set: impl FnOnce(&mut RawShape),
+) {
+    if *seen {
+        shape.second.get_or_insert(line);
+    } else {
+        set(shape);
+    }
+    *seen = true;
 }
 
 pub(super) fn missing_attr(

@@ -1,0 +1,432 @@
+//! A robot read from URDF beyond its chain: the mount, the links rigid with the chain, the
+//! collision primitives and the base (see [`UrdfRobot`]).
+
+use std::collections::{HashMap, HashSet, VecDeque};
+use std::path::Path;
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use super::base::{detect_base, BaseDescription, BaseOptions};
+use super::build::{chain_of, find_path, joint_origin, link_of, parent_joints};
+use super::error::{KindResult, UrdfErrorKind};
+use super::numbers::{parse_numbers, Site};
+use super::scan::{scan, Document, Element, RawJoint, RawShape};
+use super::UrdfError;
+use crate::chain::SerialChain;
+use crate::joint::Joint;
+use crate::math::RigidTransform;
+
+/// A URDF robot as plain data: the chain from the base link's first movable joint to the tip,
+/// the mount that places it on the base link, the names, the links whose pose the chain
+/// determines, their collision primitives and the base the file describes.
+///
+/// The pose of the tip in the world, for the base link at planar pose (x, y, ψ) on the
+/// ground, is `planar(x, y, ψ) ∘ mount ∘ chain.tip_pose(q)`: nothing is added to the mount.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrdfRobot<const N: usize> {
+    /// The chain; its first joint's origin is the identity (that transform is the mount).
+    pub chain: SerialChain<N>,
+    /// Base link frame to the first movable joint's frame (fixed joints folded), as in the
+    /// file.
+    pub mount: RigidTransform,
+    /// Names of the movable joints, in chain order.
+    pub joint_names: Vec<String>,
+    /// The link whose planar pose is the base pose (the root of the file unless given).
+    pub base_link: String,
+    /// The root link of the file's tree that holds the tip.
+    pub root_link: String,
+    /// The tip link.
+    pub tip_link: String,
+    /// The `name` of the `<robot>` element (empty when absent).
+    pub robot_name: String,
+    /// The base: fixed, differential drive or omnidirectional, with its parameters.
+    pub base: BaseDescription,
+    /// Every link whose pose follows from the base pose and the chain's joints: first the
+    /// links along the chain in order (`links[0]` is the base link, the last of them the
+    /// tip), then the links fixed to any of them (base body, sensors, tool frames).
+    pub links: Vec<RobotLink>,
+    /// The `<collision>` primitives of the links in [`links`](Self::links).
+    pub collisions: Vec<LinkCollision>,
+    /// Links with `<collision>` elements that joints off the chain move (wheels, a head,
+    /// fingers): their shapes are not in [`collisions`](Self::collisions).
+    pub unplaced_collision_links: Vec<String>,
+}
+
+/// A link whose pose the chain determines: rigid with chain frame `frame`.
+///
+/// Frame 0 is the base link's frame; frame `k ≥ 1` is the frame of movable joint `k − 1`
+/// after its motion (the child link frame of that joint). The link's pose in the base link
+/// frame is `offset` for frame 0 and `mount ∘ (joints 0..k of the chain) ∘ offset` otherwise
+/// ([`UrdfRobot::link_pose`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotLink {
+    /// The link's name in the file.
+    pub name: String,
+    /// The chain frame it is rigid with: the number of movable joints between it and the base.
+    pub frame: usize,
+    /// Chain frame `frame` to the link frame.
+    pub offset: RigidTransform,
+}
+
+/// One `<collision>` primitive, placed on a link of [`UrdfRobot::links`]. Plain `Copy` data,
+/// so that a fixed-capacity collision model can take it without allocating.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkCollision {
+    /// Index of the link in [`UrdfRobot::links`].
+    pub link: usize,
+    /// Link frame to the shape frame (the `<origin>` of the `<collision>`).
+    pub origin: RigidTransform,
+    /// The shape, in its own frame as URDF defines it.
+    pub geometry: CollisionGeometry,
+}
+
+/// A URDF collision shape, centred on its frame's origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CollisionGeometry {
+    /// A sphere.
+    Sphere {
+        /// Radius, metres.
+        radius: f64,
+    },
+    /// A cylinder along the shape frame's z axis.
+    Cylinder {
+        /// Radius, metres.
+        radius: f64,
+        /// Length along z, metres.
+        length: f64,
+    },
+    /// A box.
+    Box {
+        /// Edge lengths along x, y, z, metres.
+        size: [f64; 3],
+    },
+    /// A mesh: it needs a user-supplied primitive before a collision model can use it.
+    Mesh,
+}
+
+impl<const N: usize> UrdfRobot<N> {
+    /// Reads the robot from URDF text: the chain from `base_link` (the root of the file's
+    /// tree when `None`) to `tip_link`, and the base `options` ask for.
+    pub fn from_str(
+        xml: &str,
+        tip_link: &str,
+        base_link: Option<&str>,
+        options: &BaseOptions,
+    ) -> Result<Self, UrdfError> {
+        parse_robot(xml, tip_link, base_link, options).map_err(UrdfError::from)
+    }
+
+    /// Reads the robot from a URDF file (see [`from_str`](Self::from_str)); errors name the
+    /// file.
+    pub fn from_file(
+        path: impl AsRef<Path>,
+        tip_link: &str,
+        base_link: Option<&str>,
+        options: &BaseOptions,
+    ) -> Result<Self, UrdfError> {
+        let path = path.as_ref();
+        let xml = std::fs::read_to_string(path).map_err(|e| {
+            UrdfError::in_file(
+                path,
+                UrdfErrorKind::Io {
+                    message: e.to_string(),
+                },
+            )
+        })?;
+        parse_robot(&xml, tip_link, base_link, options).map_err(|k| UrdfError::in_file(path, k))
+    }
+
+    /// Index of link `name` in [`links`](Self::links), or `None` when the chain does not
+    /// determine its pose (or it is not in the file).
+    pub fn link(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// Pose of link `links[index]` in the base link frame at joints `q` (the first
+    /// [`dof`](SerialChain::dof) entries are read). Panics if `index` is out of range.
+    pub fn link_pose(&self, index: usize, q: &[f64; N]) -> RigidTransform {
+        let link = &self.links[index];
+        if link.frame == 0 {
+            return link.offset;
+        }
+        let mut t = self.mount;
+        for (joint, &qi) in self.chain.joints()[..link.frame].iter().zip(q) {
+            t = t.compose(&joint.origin).compose(&motion(joint, qi));
+        }
+        t.compose(&link.offset)
+    }
+
+    /// Pose of the tip in the base link frame: `mount ∘ chain.tip_pose(q)`.
+    pub fn tip_pose(&self, q: &[f64; N]) -> RigidTransform {
+        self.mount.compose(&self.chain.tip_pose(q).into())
+    }
+}
+
+/// The joint's motion at `q` in its own frame: a turn about, or a slide along, its axis.
+fn motion(joint: &Joint, q: f64) -> RigidTransform {
+    if joint.is_prismatic() {
+        RigidTransform {
+            rotation: Matrix3::identity(),
+            translation: joint.axis * q,
+        }
+    } else {
+        let r = Rotation3::from_axis_angle(&Unit::new_normalize(joint.axis), q);
+        RigidTransform {
+            rotation: *r.matrix(),
+            translation: Vector3::zeros(),
+        }
+    }
+}
+
+fn parse_robot<const N: usize>(
+    xml: &str,
+    tip_link: &str,
+    base_link: Option<&str>,
+    options: &BaseOptions,
+) -> KindResult<UrdfRobot<N>> {
+    let doc = scan(xml)?;
+    let parents = parent_joints(&doc)?;
+    let root_link = root_above(&doc, &parents, tip_link)?;
+    let base_link = base_link.unwrap_or(&root_link).to_owned();
+    // Every check of the chain itself, and urdf-rs's pass over the whole document.
+    let arm = chain_of::<N>(&doc, xml, &base_link, tip_link)?;
+    let path = find_path(&doc, &base_link, tip_link)?;
+
+    let mut joints = arm.chain.joints().to_vec();
+    let mount = joints[0].origin;
+    joints[0].origin = RigidTransform::IDENTITY;
+    let chain = SerialChain::new(&joints, *arm.chain.tip_frame()).map_err(|e| {
+        // The joints were valid a moment ago and only lost a finite origin.
+        UrdfErrorKind::InvalidJoint {
+            line: path[0].line,
+            joint: arm.joint_names[0].clone(),
+            reason: e.to_string(),
+        }
+    })?;
+
+    let links = rigid_links(&doc, &path, &base_link)?;
+    let (collisions, unplaced_collision_links) = collisions(&doc, &links)?;
+    let base = detect_base(&doc, &path, &links, options)?;
+    Ok(UrdfRobot {
+        chain,
+        mount,
+        joint_names: arm.joint_names,
+        base_link,
+        root_link,
+        tip_link: tip_link.to_owned(),
+        robot_name: arm.robot_name,
+        base,
+        links,
+        collisions,
+        unplaced_collision_links,
+    })
+}
+
+/// The root of the tree that holds `tip`: the link reached by walking up its parent joints.
+fn root_above(doc: &Document, parents: &HashMap<&str, &RawJoint>, tip: &str) -> KindResult<String> {
+    if !doc.links.contains_key(tip) {
+        return Err(UrdfErrorKind::UnknownLink {
+            role: super::LinkRole::Tip,
+            link: tip.to_owned(),
+        });
+    }
+    let mut link = tip;
+    let mut steps = 0;
+    while let Some(j) = parents.get(link) {
+        if steps == doc.joints.len() {
+            return Err(UrdfErrorKind::KinematicLoop {
+                link: link.to_owned(),
+            });
+        }
+        steps += 1;
+        link = link_of(&j.parent);
+    }
+    Ok(link.to_owned())
+}
+
+/// The chain's links in order, then every link fixed to one of them, breadth first.
+fn rigid_links(doc: &Document, path: &[&RawJoint], base: &str) -> KindResult<Vec<RobotLink>> {
+    let mut links = vec![RobotLink {
+        name: base.to_owned(),
+        frame: 0,
+        offset: RigidTransform::IDENTITY,
+    }];
+    let mut frame = 0;
+    let mut offset = RigidTransform::IDENTITY;
+    for j in path {
+        if j.joint_type == "fixed" {
+            offset = offset.compose(&joint_origin(j, doc.version)?);
+        } else {
+            frame += 1;
+            offset = RigidTransform::IDENTITY;
+        }
+        links.push(RobotLink {
+            name: link_of(&j.child).to_owned(),
+            frame,
+            offset,
+        });
+    }
+
+    let mut children: HashMap<&str, Vec<&RawJoint>> = HashMap::new();
+    for j in &doc.joints {
+        children.entry(link_of(&j.parent)).or_default().push(j);
+    }
+    let mut seen: HashSet<String> = links.iter().map(|l| l.name.clone()).collect();
+    let mut queue: VecDeque<usize> = (0..links.len()).collect();
+    while let Some(i) = queue.pop_front() {
+        let Some(below) = children.get(links[i].name.as_str()) else {
+            continue;
+        };
+        for j in below {
+            let child = link_of(&j.child);
+            if j.joint_type != "fixed" || seen.contains(child) {
+                continue;
+            }
+            let offset = links[i].offset.compose(&joint_origin(j, doc.version)?);
+            seen.insert(child.to_owned());
+            links.push(RobotLink {
+                name: child.to_owned(),
+                frame: links[i].frame,
+                offset,
+            });
+            queue.push_back(links.len() - 1);
+        }
+    }
+    Ok(links)
+}
+
+/// The collision primitives of `links`, and the names of other links that have some.
+fn collisions(
+    doc: &Document,
+    links: &[RobotLink],
+) -> KindResult<(Vec<LinkCollision>, Vec<String>)> {
+    let index: HashMap<&str, usize> = links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.as_str(), i))
+        .collect();
+    let mut placed = Vec::new();
+    let mut unplaced: Vec<String> = Vec::new();
+    for shape in doc.shapes.iter().filter(|s| s.collision) {
+        let Some(&link) = index.get(shape.link.as_str()) else {
+            if !unplaced.contains(&shape.link) {
+                unplaced.push(shape.link.clone());
+            }
+            continue;
+        };
+        placed.push(LinkCollision {
+            link,
+            origin: shape_origin(shape, doc.version)?,
+            geometry: shape_geometry(shape)?,
+        });
+    }
+    Ok((placed, unplaced))
+}
+
+fn invalid_geometry(shape: &RawShape, reason: String) -> UrdfErrorKind {
+    UrdfErrorKind::InvalidGeometry {
+        line: shape.line,
+        link: shape.link.clone(),
+        reason,
+    }
+}
+
+/// `K` numbers of a shape's attribute, with errors that name the link.
+fn shape_numbers<const K: usize>(
+    shape: &RawShape,
+    element_name: &str,
+    e: &Element,
+    attribute: &'static str,
+) -> KindResult<Option<[f64; K]>> {
+    let Some(value) = e.get(attribute) else {
+        return Ok(None);
+    };
+    let site = Site {
+        joint: &shape.link,
+        element: "geometry",
+        attribute,
+        line: e.line,
+    };
+    parse_numbers::<K>(&site, value)
+        .map(Some)
+        .map_err(|err| match err {
+            UrdfErrorKind::BadNumber {
+                line,
+                value,
+                problem,
+                ..
+            } => UrdfErrorKind::BadGeometry {
+                line,
+                link: shape.link.clone(),
+                element: element_name.to_owned(),
+                attribute,
+                value,
+                problem,
+            },
+            other => other,
+        })
+}
+
+/// Link frame to shape frame; `<origin>` as for joints (xyz, rpy).
+pub(super) fn shape_origin(shape: &RawShape, _version: (u32, u32)) -> KindResult<RigidTransform> {
+    if let Some(line) = shape.second {
+        return Err(invalid_geometry(
+            shape,
+            format!("a second <origin>, <geometry> or shape element at line {line}"),
+        ));
+    }
+    let Some(origin) = &shape.origin else {
+        return Ok(RigidTransform::IDENTITY);
+    };
+    let xyz = shape_numbers::<3>(shape, "origin", origin, "xyz")?.unwrap_or_default();
+    let rpy = shape_numbers::<3>(shape, "origin", origin, "rpy")?.unwrap_or_default();
+    Ok(RigidTransform::from_xyz_rpy(xyz, rpy))
+}
+
+/// The primitive of a shape; every size must be given and positive.
+pub(super) fn shape_geometry(shape: &RawShape) -> KindResult<CollisionGeometry> {
+    let Some((name, e)) = &shape.geometry else {
+        return Err(invalid_geometry(shape, "no shape inside <geometry>".into()));
+    };
+    let size = |attribute: &'static str| -> KindResult<f64> {
+        let [v] = shape_numbers::<1>(shape, name, e, attribute)?.ok_or_else(|| {
+            invalid_geometry(shape, format!("<{name}> has no `{attribute}` attribute"))
+        })?;
+        positive(shape, name, attribute, v)
+    };
+    Ok(match name.as_str() {
+        "sphere" => CollisionGeometry::Sphere {
+            radius: size("radius")?,
+        },
+        "cylinder" => CollisionGeometry::Cylinder {
+            radius: size("radius")?,
+            length: size("length")?,
+        },
+        "box" => {
+            let s = shape_numbers::<3>(shape, name, e, "size")?
+                .ok_or_else(|| invalid_geometry(shape, "<box> has no `size` attribute".into()))?;
+            for v in s {
+                positive(shape, name, "size", v)?;
+            }
+            CollisionGeometry::Box { size: s }
+        }
+        "mesh" => CollisionGeometry::Mesh,
+        other => {
+            return Err(invalid_geometry(
+                shape,
+                format!("unknown shape <{other}> (expected box, cylinder, sphere or mesh)"),
+            ))
+        }
+    })
+}
+
+fn positive(shape: &RawShape, element: &str, attribute: &str, v: f64) -> KindResult<f64> {
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(invalid_geometry(
+            shape,
+            format!("<{element} {attribute}> is {v}; sizes must be positive"),
+        ))
+    }
+}

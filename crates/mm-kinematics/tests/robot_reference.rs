@@ -1,0 +1,122 @@
+//! Whole mobile manipulators read from their URDF (TIAGo, TIAGo Pro) against pinocchio's
+//! world poses (`tests/data/reference/robot_reference.json`, written by
+//! `scripts/make_reference.py`): world = planar(x, y, ψ) ∘ mount ∘ chain, nothing added.
+#![cfg(feature = "urdf")]
+
+#[path = "data/paths.rs"]
+mod paths;
+
+use mm_kinematics::{BaseOptions, RigidTransform, UrdfRobot};
+use nalgebra::{Matrix3, Vector3};
+use serde_json::Value;
+
+const N: usize = 16;
+const TOL: f64 = 1e-9;
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// The base link's pose on the ground plane.
+fn planar(x: f64, y: f64, psi: f64) -> RigidTransform {
+    let (s, c) = psi.sin_cos();
+    RigidTransform {
+        rotation: Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+        translation: Vector3::new(x, y, 0.0),
+    }
+}
+
+fn check_pose(got: &RigidTransform, want: &Value, ctx: &str) {
+    let p = numbers(&want["position"]);
+    let dp = (got.translation - Vector3::new(p[0], p[1], p[2])).norm();
+    assert!(dp < TOL, "{ctx}: position off by {dp:e} m");
+    let rows = want["rotation"].as_array().expect("rotation rows");
+    for (i, row) in rows.iter().enumerate() {
+        for (j, w) in numbers(row).into_iter().enumerate() {
+            let g = got.rotation[(i, j)];
+            assert!(
+                (g - w).abs() < TOL,
+                "{ctx}: R[{i}][{j}] = {g}, pinocchio {w}"
+            );
+        }
+    }
+}
+
+#[test]
+fn mobile_manipulators_match_pinocchio_in_the_world() {
+    let text = std::fs::read_to_string(paths::reference("robot_reference.json")).unwrap();
+    let json: Value = serde_json::from_str(&text).unwrap();
+    let robots = json["robots"].as_array().unwrap();
+    let files: Vec<&str> = robots.iter().map(|r| r["urdf"].as_str().unwrap()).collect();
+    assert_eq!(files, ["tiago_no_hand.urdf", "tiago_pro.urdf"]);
+
+    for case in robots {
+        let file = case["urdf"].as_str().unwrap();
+        let tip = case["tip"].as_str().unwrap();
+        let base = case["base_link"].as_str().unwrap();
+        // The base link is the file's root: no base_link given.
+        let robot =
+            UrdfRobot::<N>::from_file(paths::urdf(file), tip, None, &BaseOptions::default())
+                .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            (robot.root_link.as_str(), robot.base_link.as_str()),
+            (base, base)
+        );
+        let names: Vec<&str> = case["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        assert_eq!(robot.joint_names, names, "{file}: joint names");
+        let links: Vec<(String, usize)> = case["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| {
+                let name = n.as_str().unwrap();
+                let index = robot
+                    .link(name)
+                    .unwrap_or_else(|| panic!("{file}: link {name} not found"));
+                (name.to_owned(), index)
+            })
+            .collect();
+
+        let samples = case["samples"].as_array().unwrap();
+        assert!(samples.len() >= 100, "{file}: {} states", samples.len());
+        for (k, s) in samples.iter().enumerate() {
+            let b = numbers(&s["base"]);
+            let world = planar(b[0], b[1], b[2]);
+            let q = robot.chain.joint_vector(&numbers(&s["q"])).unwrap();
+
+            // The composition the robot's forward kinematics is to use.
+            let tip_pose: RigidTransform = robot.chain.tip_pose(&q).into();
+            let tip_world = world.compose(&robot.mount).compose(&tip_pose);
+            check_pose(
+                &tip_world,
+                &s["links"][tip],
+                &format!("{file} state {k} tip"),
+            );
+            // The fast position path gives the same point.
+            let p =
+                world.transform_point(&robot.mount.transform_point(&robot.chain.tip_position(&q)));
+            assert!(
+                (p - tip_world.translation).norm() < 1e-12,
+                "{file} state {k}"
+            );
+
+            for (name, index) in &links {
+                let pose = world.compose(&robot.link_pose(*index, &q));
+                check_pose(
+                    &pose,
+                    &s["links"][name.as_str()],
+                    &format!("{file} state {k} {name}"),
+                );
+            }
+        }
+    }
+}
