@@ -1093,3 +1093,36 @@ fn errors_from_strings_name_no_file() {
     assert_eq!(e.file(), None);
     assert_eq!(e.to_string(), "tip link \"nowhere\" is not in the model");
 }
+
+#[test]
+fn nesting_deeper_than_any_urdf_is_refused_before_urdf_rs() {
+    // urdf-rs's recursive reader overflows the stack on such input (an abort, not an error).
+    let nested = |levels: usize| {
+        let xml = format!(
+            "<gazebo>\n{}{}</gazebo>",
+            "<g>".repeat(levels),
+            "</g>".repeat(levels)
+        );
+        edit(
+            TINY,
+            "<link name=\"base\"/>",
+            &format!("<link name=\"base\"/>{xml}"),
+        )
+    };
+    let xml = nested(5000);
+    let e = fail_tiny(&xml);
+    match e.kind() {
+        UrdfErrorKind::NestedTooDeep { line, limit } => {
+            assert_eq!(*limit, 64);
+            assert_eq!(*line, line_of(&xml, "<gazebo>") + 1);
+        }
+        other => panic!("{other:?}"),
+    }
+    says(&e, &["nested more than 64 deep"]);
+    // <robot>, <gazebo> and 62 levels below: 64, the limit.
+    assert!(UrdfChain::<8>::from_str(&nested(62), "base", "tip").is_ok());
+    assert!(matches!(
+        fail_tiny(&nested(63)).kind(),
+        UrdfErrorKind::NestedTooDeep { .. }
+    ));
+}

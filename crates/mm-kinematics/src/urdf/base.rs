@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use super::build::{joint_origin, limits, link_of};
 use super::error::{KindResult, UrdfErrorKind};
 use super::numbers::optional_numbers;
-use super::robot::{shape_geometry, CollisionGeometry, RobotLink};
+use super::robot::{is_finite, not_finite_folded, shape_geometry, CollisionGeometry, RobotLink};
 use super::scan::{Document, RawJoint};
 
 /// Tolerance of the wheel layout tests (parallel axes, mirrored positions), metres or
@@ -260,6 +260,9 @@ fn lateral_wheels<'d>(
             continue;
         };
         let frame = on_base.offset.compose(&joint_origin(j, doc.version)?);
+        if !is_finite(&frame) {
+            return Err(not_finite_folded(j));
+        }
         let axis = optional_numbers::<3>(j.axis.as_ref(), &j.name, "axis", "xyz")?
             .map_or(Vector3::x(), Vector3::from);
         let axis = frame.rotation * axis;
@@ -481,13 +484,13 @@ fn diff_drive(
     };
     let [left, right] = pair;
     let (wheel_radius, wheel_radius_source) = wheel_radius(doc, DIFF, &pair, o.wheel_radius)?;
-    let axle_x = 0.5 * (left.position.x + right.position.x);
+    let axle_x = 0.5 * left.position.x + 0.5 * right.position.x;
     Ok(DiffDriveBase {
         wheel_radius,
         wheel_radius_source,
         half_track: o
             .half_track
-            .unwrap_or(0.5 * (left.position.y - right.position.y)),
+            .unwrap_or(0.5 * left.position.y - 0.5 * right.position.y),
         // The base link ahead of the axle midpoint is positive d (eq. 7's P ahead of C);
         // 0 − x rather than −x, so that a centred axle gives +0, not −0.
         offset: o.offset.unwrap_or(0.0 - axle_x),
@@ -503,9 +506,10 @@ fn mecanum(doc: &Document, set: [&Wheel<'_>; 4], o: &BaseOptions) -> KindResult<
     Ok(MecanumWheels {
         wheel_radius,
         wheel_radius_source,
-        half_length: 0.5 * (fl.position.x - rl.position.x),
-        half_width: 0.5 * (fl.position.y - fr.position.y),
-        offset: 0.0 - 0.5 * (fl.position.x + rl.position.x),
+        // Halves first: the differences of two finite positions then cannot overflow.
+        half_length: 0.5 * fl.position.x - 0.5 * rl.position.x,
+        half_width: 0.5 * fl.position.y - 0.5 * fr.position.y,
+        offset: 0.0 - (0.5 * fl.position.x + 0.5 * rl.position.x),
         max_wheel_speed: wheel_speed(OMNI, &set, o.max_wheel_speed)?,
         joints: set.map(|w| w.joint.name.clone()),
     })

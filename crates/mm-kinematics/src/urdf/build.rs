@@ -19,14 +19,25 @@ pub(super) fn parse_chain<const N: usize>(
     tip_link: &str,
 ) -> KindResult<UrdfChain<N>> {
     let doc = scan(xml)?;
-    chain_of(&doc, xml, base_link, tip_link)
+    let chain = chain_of(&doc, base_link, tip_link)?;
+    // Last, so that errors in the chain itself are reported with their lines first.
+    check_with_urdf_rs(xml)?;
+    Ok(chain)
 }
 
-/// The chain from `base_link` to `tip_link` of a scanned document; `xml` is its text, which
-/// urdf-rs checks last.
+/// urdf-rs's pass over the whole document: a file accepted here is one the standard Rust
+/// URDF parser accepts too.
+pub(super) fn check_with_urdf_rs(xml: &str) -> KindResult<()> {
+    urdf_rs::read_from_string(xml)
+        .map(|_| ())
+        .map_err(|e| UrdfErrorKind::InvalidUrdf {
+            message: e.to_string(),
+        })
+}
+
+/// The chain from `base_link` to `tip_link` of a scanned document.
 pub(super) fn chain_of<const N: usize>(
     doc: &Document,
-    xml: &str,
     base_link: &str,
     tip_link: &str,
 ) -> KindResult<UrdfChain<N>> {
@@ -115,11 +126,6 @@ pub(super) fn chain_of<const N: usize>(
                 reason: other.to_string(),
             }
         }
-    })?;
-
-    // Last, so that errors in the chain itself are reported with their lines first.
-    urdf_rs::read_from_string(xml).map_err(|e| UrdfErrorKind::InvalidUrdf {
-        message: e.to_string(),
     })?;
 
     Ok(UrdfChain {

@@ -91,6 +91,14 @@ pub enum UrdfErrorKind {
         /// The XML parser's message.
         message: String,
     },
+    /// Elements are nested deeper than any URDF needs (the reader's limit).
+    #[error("line {line}: elements nested more than {limit} deep")]
+    NestedTooDeep {
+        /// Line of the first element past the limit.
+        line: usize,
+        /// The nesting limit.
+        limit: usize,
+    },
     /// The root element is not `<robot>`.
     #[error("line {line}: the root element is <{root}>, but a URDF has a <robot> root")]
     NotARobot {

@@ -7,7 +7,7 @@ use std::path::Path;
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use super::base::{detect_base, BaseDescription, BaseOptions};
-use super::build::{chain_of, find_path, joint_origin, link_of, parent_joints};
+use super::build::{chain_of, check_with_urdf_rs, find_path, joint_origin, link_of, parent_joints};
 use super::error::{KindResult, UrdfErrorKind};
 use super::numbers::{parse_numbers, Site};
 use super::scan::{scan, Document, Element, RawJoint, RawShape};
@@ -188,8 +188,7 @@ fn parse_robot<const N: usize>(
     let parents = parent_joints(&doc)?;
     let root_link = root_above(&doc, &parents, tip_link)?;
     let base_link = base_link.unwrap_or(&root_link).to_owned();
-    // Every check of the chain itself, and urdf-rs's pass over the whole document.
-    let arm = chain_of::<N>(&doc, xml, &base_link, tip_link)?;
+    let arm = chain_of::<N>(&doc, &base_link, tip_link)?;
     let path = find_path(&doc, &base_link, tip_link)?;
 
     let mut joints = arm.chain.joints().to_vec();
@@ -207,6 +206,8 @@ fn parse_robot<const N: usize>(
     let links = rigid_links(&doc, &path, &base_link)?;
     let (collisions, unplaced_collision_links) = collisions(&doc, &links)?;
     let base = detect_base(&doc, &path, &links, options)?;
+    // Last, so that errors in what is read here are reported with their lines first.
+    check_with_urdf_rs(xml)?;
     Ok(UrdfRobot {
         chain,
         mount,
@@ -256,6 +257,9 @@ fn rigid_links(doc: &Document, path: &[&RawJoint], base: &str) -> KindResult<Vec
     for j in path {
         if j.joint_type == "fixed" {
             offset = offset.compose(&joint_origin(j, doc.version)?);
+            if !is_finite(&offset) {
+                return Err(not_finite_folded(j));
+            }
         } else {
             frame += 1;
             offset = RigidTransform::IDENTITY;
@@ -283,6 +287,9 @@ fn rigid_links(doc: &Document, path: &[&RawJoint], base: &str) -> KindResult<Vec
                 continue;
             }
             let offset = links[i].offset.compose(&joint_origin(j, doc.version)?);
+            if !is_finite(&offset) {
+                return Err(not_finite_folded(j));
+            }
             seen.insert(child.to_owned());
             links.push(RobotLink {
                 name: child.to_owned(),
@@ -293,6 +300,22 @@ fn rigid_links(doc: &Document, path: &[&RawJoint], base: &str) -> KindResult<Vec
         }
     }
     Ok(links)
+}
+
+pub(super) fn is_finite(t: &RigidTransform) -> bool {
+    t.translation
+        .iter()
+        .chain(t.rotation.iter())
+        .all(|v| v.is_finite())
+}
+
+/// Folding fixed joints can overflow only for absurd numbers.
+pub(super) fn not_finite_folded(j: &RawJoint) -> UrdfErrorKind {
+    UrdfErrorKind::InvalidJoint {
+        line: j.line,
+        joint: j.name.clone(),
+        reason: "its frame is not finite once the fixed joints above it are folded in".into(),
+    }
 }
 
 /// The collision primitives of `links`, and the names of other links that have some.

@@ -100,6 +100,13 @@ impl<'a> LineCounter<'a> {
     }
 }
 
+/// Deepest element nesting accepted. Real URDF files nest 5 to 7 levels (robot, link,
+/// collision, geometry, shape; gazebo blocks a little deeper); urdf-rs's recursive reader
+/// overflows a 2 MiB thread stack by 1,000 levels (debug build; found with the regression
+/// input `tests/data/fuzz_regressions/deep_nesting.urdf`), so the
+/// scan refuses such documents before urdf-rs sees them.
+const MAX_DEPTH: usize = 64;
+
 const JOINT_TYPES: [&str; 7] = [
     "revolute",
     "continuous",
@@ -222,6 +229,12 @@ pub(super) fn scan(xml: &str) -> KindResult<Document> {
             .and_then(|rest| rest.find('<'))
             .map_or(before, |i| before + i);
         let line = lines.line_at(at);
+        if stack.len() == MAX_DEPTH {
+            return Err(UrdfErrorKind::NestedTooDeep {
+                line,
+                limit: MAX_DEPTH,
+            });
+        }
         let (name, element) = read_element(start, line, decoder)?;
         match stack.len() {
             0 => {
