@@ -6,7 +6,9 @@
 //!   the nonholonomic constraint of eq. (8).
 //! - [`MobileManipulator`]: both together, F(Θ) = [x̄, ȳ, L]ᵀ + Rz(ψ̄)·(mount + f(θ)) (eq. 2).
 //! - [`iiwa14()`]: the KUKA LBR iiwa 14 R820 on the default cart, built in.
-//! - With the `urdf` feature (default), chains are read from URDF by base and tip link.
+//! - With the `urdf` feature (default), chains are read from URDF by base and tip link
+//!   ([`UrdfChain`]), and whole robots by tip link ([`UrdfRobot`]: mount, links by name,
+//!   collision primitives and the base the file describes).
 //!
 //! The core is `#![no_std]` and never allocates; fixed capacities are const generics.
 //!

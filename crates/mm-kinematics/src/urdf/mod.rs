@@ -1,4 +1,7 @@
-//! Serial chains read from URDF, by base and tip link.
+//! Serial chains read from URDF, by base and tip link ([`UrdfChain`]), and robots read beyond
+//! their chain ([`UrdfRobot`]): the mount on the base link, the links whose pose the chain
+//! determines, their collision primitives, and the base (fixed, differential drive or
+//! omnidirectional) the wheel joints describe.
 //!
 //! The file is read twice. A quick-xml pass gives line numbers and the raw text of every
 //! attribute of the top-level `<link>` and `<joint>` elements; the chain is built from that
@@ -25,6 +28,30 @@
 //! assert_eq!(arm.joint_names, ["j1"]);
 //! let p = arm.chain.tip_position(&[core::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0]);
 //! assert!((p.y - 0.5).abs() < 1e-12);
+//! ```
+//!
+//! A robot whose two wheels are continuous joints fixed to the base link, axes along its y,
+//! mirrored in y, has a differential-drive base read from the file:
+//!
+//! ```
+//! use mm_kinematics::{BaseDescription, BaseOptions, UrdfRobot};
+//!
+//! let xml = r#"<robot name="cart">
+//!   <link name="base"/> <link name="arm"/>
+//!   <link name="wl"><collision><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision></link>
+//!   <link name="wr"><collision><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision></link>
+//!   <joint name="left" type="continuous"><parent link="base"/><child link="wl"/>
+//!     <origin xyz="-0.05 0.25 0.1"/><axis xyz="0 1 0"/><limit velocity="10"/></joint>
+//!   <joint name="right" type="continuous"><parent link="base"/><child link="wr"/>
+//!     <origin xyz="-0.05 -0.25 0.1"/><axis xyz="0 1 0"/><limit velocity="10"/></joint>
+//!   <joint name="j1" type="continuous"><parent link="base"/><child link="arm"/>
+//!     <origin xyz="0.2 0 0.4"/><axis xyz="0 0 1"/></joint>
+//! </robot>"#;
+//! let robot = UrdfRobot::<4>::from_str(xml, "arm", None, &BaseOptions::default()).unwrap();
+//! let BaseDescription::DiffDrive(base) = &robot.base else { panic!() };
+//! assert_eq!((base.wheel_radius, base.half_track, base.max_wheel_speed), (0.1, 0.25, 10.0));
+//! assert_eq!(base.offset, 0.05); // the base link is 0.05 m ahead of the axle
+//! assert_eq!(robot.mount.translation.z, 0.4); // from the file, nothing added
 //! ```
 
 use std::path::Path;
