@@ -5,16 +5,10 @@
 #[path = "data/paths.rs"]
 mod paths;
 
-use mm_kinematics::{BaseKind, BaseOptions, UrdfChain, UrdfRobot};
+#[path = "data/fuzz_drive.rs"]
+mod drive;
 
-const CHAINS: [(&str, &str); 6] = [
-    ("base", "iiwa_link_ee"),
-    ("base_link", "tool0"),
-    ("lbr_iiwa_link_0", "lbr_iiwa_link_7"),
-    ("base_footprint", "arm_tool_link"),
-    ("base_footprint", "arm_right_tool_link"),
-    ("base_link", "imu_link"),
-];
+use mm_kinematics::{BaseKind, BaseOptions, UrdfRobot};
 
 #[test]
 fn regression_inputs_load_or_give_typed_errors() {
@@ -32,40 +26,21 @@ fn regression_inputs_load_or_give_typed_errors() {
         dir.display()
     );
     for file in &files {
+        // The fuzz target skips input that is not UTF-8 too.
         let Ok(xml) = std::fs::read_to_string(file) else {
-            continue; // The fuzz target skips non-UTF-8 input too.
+            continue;
         };
-        let name = file.file_name().unwrap().to_string_lossy();
-        for (base, tip) in CHAINS {
-            if let Err(e) = UrdfChain::<16>::from_str(&xml, base, tip) {
-                assert!(!e.to_string().is_empty(), "{name}");
-            }
-        }
-        for kind in [
-            BaseKind::Auto,
-            BaseKind::Fixed,
-            BaseKind::DiffDrive,
-            BaseKind::Omni,
-        ] {
-            let options = BaseOptions {
-                kind,
-                ..BaseOptions::default()
-            };
-            for (_, tip) in CHAINS {
-                match UrdfRobot::<16>::from_str(&xml, tip, None, &options) {
-                    Ok(robot) => {
-                        for i in 0..robot.links.len() {
-                            let pose = robot.link_pose(i, &[0.0; 16]);
-                            assert!(
-                                pose.translation.iter().all(|v| v.is_finite()),
-                                "{name}: link {} at {:?}",
-                                robot.links[i].name,
-                                pose.translation
-                            );
-                        }
-                    }
-                    Err(e) => assert!(!e.to_string().is_empty(), "{name}"),
-                }
+        // Every kind with and without overrides, not only the one the fuzz target chose.
+        for kind in drive::KINDS {
+            for given in [false, true] {
+                let outcome = std::panic::catch_unwind(|| {
+                    drive::exercise(&xml, &drive::options(kind, given))
+                });
+                assert!(
+                    outcome.is_ok(),
+                    "{} ({kind:?}, overrides {given})",
+                    file.display()
+                );
             }
         }
     }
