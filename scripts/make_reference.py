@@ -35,6 +35,9 @@ ROBOTS = [
     ("tiago_pro.urdf", "base_footprint", "arm_right_tool_link",
      ["base_link", "suspension_front_left_link", "torso_head_link", "arm_right_4_link",
       "gripper_right_base_link"]),
+    ("pr2.urdf", "base_footprint", "r_gripper_tool_frame",
+     ["base_laser_link", "torso_lift_link", "r_forearm_roll_link", "r_forearm_cam_optical_frame",
+      "r_wrist_roll_link"]),
 ]
 
 

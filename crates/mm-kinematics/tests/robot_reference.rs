@@ -1,4 +1,4 @@
-//! Whole mobile manipulators read from their URDF (TIAGo, TIAGo Pro) against pinocchio's
+//! Whole mobile manipulators read from their URDF (TIAGo, TIAGo Pro, PR2) against pinocchio's
 //! world poses (`tests/data/reference/robot_reference.json`, written by
 //! `scripts/make_reference.py`): world = planar(x, y, ψ) ∘ mount ∘ chain, nothing added.
 #![cfg(feature = "urdf")]
@@ -52,7 +52,7 @@ fn mobile_manipulators_match_pinocchio_in_the_world() {
     let json: Value = serde_json::from_str(&text).unwrap();
     let robots = json["robots"].as_array().unwrap();
     let files: Vec<&str> = robots.iter().map(|r| r["urdf"].as_str().unwrap()).collect();
-    assert_eq!(files, ["tiago_no_hand.urdf", "tiago_pro.urdf"]);
+    assert_eq!(files, ["tiago_no_hand.urdf", "tiago_pro.urdf", "pr2.urdf"]);
 
     for case in robots {
         let file = case["urdf"].as_str().unwrap();

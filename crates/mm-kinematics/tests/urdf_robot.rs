@@ -198,6 +198,31 @@ fn tiago_pro_auto_is_fixed_and_omni_reads_its_mecanum_wheels() {
 }
 
 #[test]
+fn pr2_casters_are_not_a_differential_drive() {
+    // PR2's wheels turn under powered caster swivels (continuous joints about z), so no wheel
+    // joint is fixed to the base: "auto" gives a fixed base, and the forced kinds say why.
+    let file = paths::urdf("pr2.urdf");
+    let load = |o: &BaseOptions| UrdfRobot::<N>::from_file(&file, "r_gripper_tool_frame", None, o);
+    let robot = load(&BaseOptions::default()).unwrap();
+    assert_eq!(robot.base, BaseDescription::Fixed);
+    assert_eq!(robot.root_link, "base_footprint");
+    assert_eq!(robot.joint_names.len(), 8);
+    assert_eq!(robot.joint_names[5], "r_forearm_roll_joint");
+    let e = load(&opts(BaseKind::DiffDrive)).unwrap_err();
+    assert_eq!(not_derivable(e.kind(), "wheel_radius"), "wheel radius");
+    assert!(
+        e.to_string()
+            .contains("no continuous joint fixed to the base link"),
+        "{e}"
+    );
+    let e = load(&opts(BaseKind::Omni)).unwrap_err();
+    assert_eq!(
+        not_derivable(e.kind(), "max_body_velocity"),
+        "body-velocity limits"
+    );
+}
+
+#[test]
 fn a_fixed_arm_has_a_fixed_base_and_forced_kinds_say_what_is_missing() {
     let file = paths::urdf("iiwa14_drake.urdf");
     let load = |o: &BaseOptions| UrdfRobot::<N>::from_file(&file, "iiwa_link_ee", None, o);
