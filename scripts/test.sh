@@ -22,6 +22,8 @@ done
 
 step cargo fmt --all -- --check
 step cargo fmt --manifest-path ci/no-std-check/Cargo.toml -- --check
+# The URDF fuzz target (its own nightly-only workspace; run it with scripts/fuzz-urdf.sh).
+step cargo fmt --manifest-path fuzz/Cargo.toml -- --check
 step cargo clippy --workspace --all-targets -- -D warnings
 
 if cargo nextest --version >/dev/null 2>&1; then
