@@ -20,6 +20,8 @@ const LAYOUT_TOL: f64 = 1e-6;
 pub enum BaseKind {
     /// Differential drive when the file has one pair of wheel joints (two continuous joints
     /// fixed to the base link, axes parallel to its y axis, mirrored in y); otherwise fixed.
+    /// A pair whose radius or speed limit the file cannot give is an error, as for
+    /// [`DiffDrive`](Self::DiffDrive), rather than a silent fixed base.
     #[default]
     Auto,
     /// No base motion.
@@ -51,13 +53,13 @@ impl FromStr for BaseKind {
 pub struct BaseOptions {
     /// The base kind; [`BaseKind::Auto`] by default.
     pub kind: BaseKind,
-    /// Wheel radius `r`, metres (> 0).
+    /// Wheel radius `r`, metres (> 0); also the mecanum wheels' radius.
     pub wheel_radius: Option<f64>,
     /// Half the wheel separation `R`, metres (> 0).
     pub half_track: Option<f64>,
     /// Offset `d` of the base link ahead of the axle midpoint, metres (signed).
     pub offset: Option<f64>,
-    /// Wheel-speed limit `φ̇_max`, rad/s (> 0).
+    /// Wheel-speed limit `φ̇_max`, rad/s (> 0); also the mecanum wheels' limit.
     pub max_wheel_speed: Option<f64>,
     /// Body-velocity limits of an omnidirectional base: |v_x| (m/s), |v_y| (m/s), |ω| (rad/s),
     /// each > 0.

@@ -339,7 +339,7 @@ fn collisions(
         };
         placed.push(LinkCollision {
             link,
-            origin: shape_origin(shape, doc.version)?,
+            origin: shape_origin(shape)?,
             geometry: shape_geometry(shape)?,
         });
     }
@@ -391,7 +391,7 @@ fn shape_numbers<const K: usize>(
 }
 
 /// Link frame to shape frame; `<origin>` as for joints (xyz, rpy).
-pub(super) fn shape_origin(shape: &RawShape, _version: (u32, u32)) -> KindResult<RigidTransform> {
+fn shape_origin(shape: &RawShape) -> KindResult<RigidTransform> {
     if let Some(line) = shape.second {
         return Err(invalid_geometry(
             shape,
