@@ -110,7 +110,7 @@ fn mobile_manipulators_match_pinocchio_in_the_world() {
             );
 
             for (name, index) in &links {
-                let pose = world.compose(&robot.link_pose(*index, &q));
+                let pose = world.compose(&robot.link_pose(*index, &q).unwrap());
                 check_pose(
                     &pose,
                     &s["links"][name.as_str()],

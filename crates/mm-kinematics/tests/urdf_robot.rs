@@ -281,7 +281,7 @@ fn mount_and_chain_compose_to_the_plain_chain() {
         assert!((plain.translation - split.translation).norm() < 1e-12);
         assert!((plain.rotation - split.rotation).amax() < 1e-12);
         let tip = robot.link(&robot.tip_link).unwrap();
-        let by_link = robot.link_pose(tip, &q);
+        let by_link = robot.link_pose(tip, &q).unwrap();
         assert!((by_link.translation - split.translation).norm() < 1e-12);
         assert!((by_link.rotation - split.rotation).amax() < 1e-12);
     }

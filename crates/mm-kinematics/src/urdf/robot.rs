@@ -143,17 +143,17 @@ impl<const N: usize> UrdfRobot<N> {
     }
 
     /// Pose of link `links[index]` in the base link frame at joints `q` (the first
-    /// [`dof`](SerialChain::dof) entries are read). Panics if `index` is out of range.
-    pub fn link_pose(&self, index: usize, q: &[f64; N]) -> RigidTransform {
-        let link = &self.links[index];
+    /// [`dof`](SerialChain::dof) entries are read); `None` if `index` is out of range.
+    pub fn link_pose(&self, index: usize, q: &[f64; N]) -> Option<RigidTransform> {
+        let link = self.links.get(index)?;
         if link.frame == 0 {
-            return link.offset;
+            return Some(link.offset);
         }
         let mut t = self.mount;
         for (joint, &qi) in self.chain.joints()[..link.frame].iter().zip(q) {
             t = t.compose(&joint.origin).compose(&motion(joint, qi));
         }
-        t.compose(&link.offset)
+        Some(t.compose(&link.offset))
     }
 
     /// Pose of the tip in the base link frame: `mount ∘ chain.tip_pose(q)`.

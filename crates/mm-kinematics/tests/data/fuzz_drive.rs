@@ -65,7 +65,9 @@ fn check_robot(robot: &UrdfRobot<16>, tip: &str) {
     assert_eq!(robot.joint_names.len(), robot.chain.dof());
     assert_eq!(robot.links[0].name, robot.base_link);
     for i in 0..robot.links.len() {
-        let pose = robot.link_pose(i, &[0.0; 16]);
+        let pose = robot
+            .link_pose(i, &[0.0; 16])
+            .expect("a pose for every link");
         assert!(
             pose.translation.iter().all(|v| v.is_finite()),
             "link {} at {:?}",
@@ -73,6 +75,7 @@ fn check_robot(robot: &UrdfRobot<16>, tip: &str) {
             pose.translation
         );
     }
+    assert_eq!(robot.link_pose(robot.links.len(), &[0.0; 16]), None);
     assert!(robot.collisions.iter().all(|c| c.link < robot.links.len()));
     assert_eq!(
         robot.link(tip).map(|i| &robot.links[i].name),
