@@ -196,13 +196,13 @@ class Scorer:
         except ImportError:
             import baornn
 
-            robot = baornn.MobileManipulator.from_urdf(str(URDF), BASE_LINK, TIP)
+            robot = baornn.MobileManipulator.from_urdf(str(URDF), TIP, BASE_LINK, base="fixed")
 
             def pose(q):
-                t = robot.arm_pose(q)
+                t = robot.forward_pose(np.concatenate([[0.0, 0.0, 0.0], q]))
                 return t[:3, 3].copy(), t[:3, :3].copy()
 
-            self.name = "baornn arm_pose"
+            self.name = "baornn forward_pose"
         self.pose = pose
 
     def errors(self, joints: np.ndarray, targets: np.ndarray, rotation: np.ndarray):
@@ -402,13 +402,13 @@ def baornn_robot(baornn):
     baornn has no fixed base; returns (robot, base description, state of joints q)."""
     path = str(URDF)
     try:
-        robot = baornn.MobileManipulator.from_urdf(path, BASE_LINK, TIP, base="fixed")
+        robot = baornn.MobileManipulator.from_urdf(path, TIP, BASE_LINK, base="fixed")
         base = "fixed"
     except TypeError:
         # No `base=` keyword: a cart with the arm base at its reference point on the floor
         # (L = 0), whose wheels cannot turn in practice (phi_max = 1e-9 rad/s).
         cart = baornn.DiffDriveCart(L=0.0, phi_max=1e-9)
-        robot = baornn.MobileManipulator.from_urdf(path, BASE_LINK, TIP, cart=cart)
+        robot = baornn.MobileManipulator.from_urdf(path, TIP, BASE_LINK, base=cart)
         base = "wheels locked"
     extra = robot.state_size - robot.dof
 

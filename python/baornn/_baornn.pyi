@@ -118,14 +118,25 @@ class MobileManipulator:
     @staticmethod
     def from_urdf(
         path_or_xml: Union[str, os.PathLike[str]],
-        base_link: str,
         tip_link: str,
-        cart: DiffDriveCart | None = None,
-        base: Base | None = None,
-        mount: ArrayLike | None = None,
+        base_link: str | None = None,
+        base: Literal["auto", "fixed", "diff_drive", "omni"] | Base | None = None,
+        *,
+        wheel_radius: float | None = None,
+        half_track: float | None = None,
+        offset: float | None = None,
+        max_wheel_speed: float | None = None,
+        max_body_velocity: tuple[float, float, float] | None = None,
     ) -> MobileManipulator:
-        """The chain `base_link` → `tip_link` of a URDF file or XML text, on `cart` or on
-        `base` at `mount` (4×4). Raises UrdfError."""
+        """The chain `base_link` (the file's root if None) → `tip_link` of a URDF file or XML
+        text, at the file's mount, on the base the file describes ("auto") or the one asked
+        for; keyword values replace the file's. Raises UrdfError."""
+    @property
+    def frame_names(self) -> list[str]: ...
+    def frame(self, name: str, state: ArrayLike) -> FloatArray:
+        """World pose (4×4) of a frame by name."""
+    def with_tool(self, tool: ArrayLike) -> MobileManipulator:
+        """The same robot with a fixed 4×4 tool transform after the tip."""
     @property
     def dof(self) -> int: ...
     @property

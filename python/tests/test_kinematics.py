@@ -55,19 +55,28 @@ def test_arm_forward_matches_pinocchio(name, urdf_dir, fk_reference):
     np.testing.assert_allclose(robot.upper, limits[:, 1], rtol=0, atol=1e-12)
     assert len(case["samples"]) > 0
     for sample in case["samples"]:
-        q = np.array(sample["q"])
-        p = robot.arm_forward(q)
+        # With the base at the origin the world frame is the base link's: the chain and the
+        # mount the file gives, nothing added.
+        state = np.concatenate([[0.0, 0.0, 0.0], sample["q"]])
+        p = robot.forward(state)
         assert p.shape == (3,) and p.dtype == np.float64
         np.testing.assert_allclose(p, sample["position"], rtol=0, atol=TOL)
-        pose = robot.arm_pose(q)
+        pose = robot.forward_pose(state)
         np.testing.assert_allclose(pose[:3, :3], sample["rotation"], rtol=0, atol=TOL)
         np.testing.assert_allclose(pose[:3, 3], sample["position"], rtol=0, atol=TOL)
+        # arm_forward is the same chain in the arm's own base frame, where the mount puts it.
+        mount = robot.mount
+        np.testing.assert_allclose(
+            mount[:3, :3] @ robot.arm_forward(sample["q"]) + mount[:3, 3], p, rtol=0, atol=TOL
+        )
 
 
 def test_builtin_iiwa14_equals_the_drake_file(urdf_dir, robot):
+    # The file's mount is the identity: compare with the built-in arm on a fixed base.
     parsed = baornn.MobileManipulator.from_urdf(
-        str(urdf_dir / "iiwa14_drake.urdf"), "base", "iiwa_link_ee"
+        str(urdf_dir / "iiwa14_drake.urdf"), "iiwa_link_ee", "base", base="fixed"
     )
+    robot = baornn.iiwa14(base=baornn.FixedBase())
     assert parsed.joint_names == robot.joint_names
     np.testing.assert_array_equal(parsed.lower, robot.lower)
     np.testing.assert_array_equal(parsed.max_velocity, robot.max_velocity)
@@ -82,10 +91,11 @@ def test_builtin_iiwa14_equals_the_drake_file(urdf_dir, robot):
 def test_from_urdf_accepts_xml_text(urdf_dir, fk_reference):
     case = next(c for c in _cases(fk_reference) if c["urdf"] == "tiago_no_hand.urdf")
     xml = (urdf_dir / case["urdf"]).read_text()
-    robot = baornn.MobileManipulator.from_urdf(xml, case["base"], case["tip"])
+    robot = baornn.MobileManipulator.from_urdf(xml, case["tip"], case["base"])
     assert robot.joint_kinds[0] == "prismatic"
     s = case["samples"][0]
-    np.testing.assert_allclose(robot.arm_forward(s["q"]), s["position"], atol=TOL)
+    state = np.concatenate([[0.0, 0.0, 0.0], s["q"]])
+    np.testing.assert_allclose(robot.forward(state), s["position"], atol=TOL)
 
 
 def test_home_and_upright_arm(robot):
@@ -134,7 +144,7 @@ def test_custom_cart_moves_the_arm(urdf_dir):
 def test_unexpanded_xacro_is_a_urdf_error(urdf_dir):
     path = urdf_dir / "bad_husky_unexpanded_xacro.urdf"
     with pytest.raises(baornn.UrdfError) as info:
-        baornn.MobileManipulator.from_urdf(path, "base_link", "top_plate_link")
+        baornn.MobileManipulator.from_urdf(path, "top_plate_link", "base_link")
     message = str(info.value)
     assert "bad_husky_unexpanded_xacro.urdf" in message
     assert "xacro" in message
@@ -144,7 +154,7 @@ def test_unexpanded_xacro_is_a_urdf_error(urdf_dir):
 def test_unknown_link_names_the_link(urdf_dir):
     with pytest.raises(baornn.UrdfError, match="no_such_link"):
         baornn.MobileManipulator.from_urdf(
-            urdf_dir / "iiwa14_drake.urdf", "base", "no_such_link"
+            urdf_dir / "iiwa14_drake.urdf", "no_such_link", "base"
         )
 
 
@@ -170,9 +180,9 @@ def test_more_joints_than_the_capacity_is_refused():
     )
     xml = f'<robot name="long">{links}{joints}</robot>'
     with pytest.raises(ValueError):
-        baornn.MobileManipulator.from_urdf(xml, "l0", f"l{n}")
+        baornn.MobileManipulator.from_urdf(xml, f"l{n}", "l0")
     # One joint fewer fits.
-    ok = baornn.MobileManipulator.from_urdf(xml, "l0", f"l{n - 1}")
+    ok = baornn.MobileManipulator.from_urdf(xml, f"l{n - 1}", "l0")
     assert ok.dof == baornn.CAPACITY
 
 

@@ -154,7 +154,7 @@ def test_builtin_shapes():
 
 
 def test_robot_without_builtin_model_needs_shapes():
-    robot = baornn.MobileManipulator.from_urdf(TWO_LINK, "base", "l2")
+    robot = baornn.MobileManipulator.from_urdf(TWO_LINK, "l2", "base")
     home = robot.home()
     with pytest.raises(ValueError, match="^robot_shapes"):
         robot.clearance(home, [])

@@ -31,16 +31,22 @@ def test_the_mesh_free_copy_is_the_same_chain(peers):
     plain = peers.mesh_free_urdf(text)
     assert "mesh" not in plain and "drake" not in plain and "transmission" not in plain
     assert 'fusestatic="false"' in peers.mesh_free_urdf(text, mujoco=True)
-    original = baornn.MobileManipulator.from_urdf(str(peers.URDF), peers.BASE_LINK, peers.TIP)
-    stripped = baornn.MobileManipulator.from_urdf(plain, peers.BASE_LINK, peers.TIP)
+    original = baornn.MobileManipulator.from_urdf(str(peers.URDF), peers.TIP, peers.BASE_LINK)
+    stripped = baornn.MobileManipulator.from_urdf(plain, peers.TIP, peers.BASE_LINK)
     rng = np.random.default_rng(7)
+    def at(q):
+        return np.concatenate([[0.0, 0.0, 0.0], q])
+
     for _ in range(50):
         q = rng.uniform(original.lower, original.upper)
-        np.testing.assert_allclose(stripped.arm_pose(q), original.arm_pose(q), rtol=0, atol=1e-12)
-    # The vendored file is the model baornn builds in.
+        np.testing.assert_allclose(
+            stripped.forward_pose(at(q)), original.forward_pose(at(q)), rtol=0, atol=1e-12
+        )
+    # The vendored file is the model baornn builds in (on a fixed base at the origin).
     q = rng.uniform(original.lower, original.upper)
+    builtin = baornn.iiwa14(base=baornn.FixedBase())
     np.testing.assert_allclose(
-        original.arm_pose(q), baornn.iiwa14().arm_pose(q), rtol=0, atol=1e-12
+        original.forward_pose(at(q)), builtin.forward_pose(at(q)), rtol=0, atol=1e-12
     )
 
 

@@ -208,7 +208,7 @@ def test_track_releases_the_gil(robot, paths):
 
 def test_urdf_robot_tracks(urdf_dir, paths):
     tiago = baornn.MobileManipulator.from_urdf(
-        urdf_dir / "tiago_no_hand.urdf", "base_footprint", "arm_tool_link"
+        urdf_dir / "tiago_no_hand.urdf", "arm_tool_link", "base_footprint"
     )
     run = baornn.track(tiago, paths["circle"], duration=1.0, seed=0)
     assert run.states.shape == (100, 3 + 8)

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use mm_kinematics::{
-    Base, CartMount, CartPose, CartVelocity, DiffDriveCart, MobileManipulator, RigidTransform,
-    RobotState, SerialChain, UrdfChain, WheelSpeeds,
+    Base, BaseKind, BaseOptions, CartMount, CartPose, CartVelocity, DiffDriveCart,
+    MobileManipulator, RigidTransform, RobotState, SerialChain, UrdfRobot, WheelSpeeds,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -233,6 +233,9 @@ fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<CartPose> {
 pub struct PyMobileManipulator {
     pub(crate) inner: MobileManipulator<CAPACITY>,
     pub(crate) joint_names: Vec<String>,
+    /// Frames that `frame(name, state)` finds: name, chain frame (0: the base frame; k: the
+    /// frame after the k-th movable joint) and the fixed offset from it.
+    pub(crate) frames: Vec<(String, usize, RigidTransform)>,
 }
 
 impl PyMobileManipulator {
@@ -272,10 +275,15 @@ impl PyMobileManipulator {
         mount: RigidTransform,
         chain: SerialChain<CAPACITY>,
         joint_names: Vec<String>,
+        frames: Vec<(String, usize, RigidTransform)>,
     ) -> PyResult<Self> {
         let inner =
             MobileManipulator::with_base(base, mount, chain).map_err(|e| value_error("base", e))?;
-        Ok(Self { inner, joint_names })
+        Ok(Self {
+            inner,
+            joint_names,
+            frames,
+        })
     }
 
     /// A state the controller starts or continues from: checked, with joints past a limit
@@ -310,19 +318,62 @@ enum UrdfSource {
     Xml(String),
 }
 
+/// The built-in iiwa14's frames by their URDF names: "base" (the base frame), "iiwa_link_0"
+/// (the arm base), "iiwa_link_1".."iiwa_link_7" (after each joint) and "iiwa_link_ee" (the
+/// flange).
+fn iiwa14_frames(
+    chain: &SerialChain<CAPACITY>,
+    mount: &RigidTransform,
+) -> Vec<(String, usize, RigidTransform)> {
+    let mut frames = vec![
+        ("base".to_owned(), 0, RigidTransform::IDENTITY),
+        ("iiwa_link_0".to_owned(), 0, *mount),
+    ];
+    for k in 1..=chain.dof() {
+        frames.push((format!("iiwa_link_{k}"), k, RigidTransform::IDENTITY));
+    }
+    frames.push(("iiwa_link_ee".to_owned(), chain.dof(), *chain.tip_frame()));
+    frames
+}
+
+/// What `from_urdf` asks of the file's base: its kind and the values that replace the file's.
+struct UrdfBaseArgs {
+    options: BaseOptions,
+    /// A base object given instead of a kind: it replaces the file's base.
+    replace: Option<Base>,
+}
+
 /// The one place that touches the URDF loader, so that its error text reaches Python whole.
 fn load_urdf(
     source: &UrdfSource,
-    base: &str,
     tip: &str,
-) -> Result<(SerialChain<CAPACITY>, Vec<String>), String> {
+    base_link: Option<&str>,
+    args: &UrdfBaseArgs,
+) -> Result<PyMobileManipulator, String> {
     let parsed = match source {
-        UrdfSource::File(path) => UrdfChain::<CAPACITY>::from_file(path, base, tip),
-        UrdfSource::Xml(xml) => UrdfChain::<CAPACITY>::from_str(xml, base, tip),
-    };
-    parsed
-        .map(|u| (u.chain, u.joint_names))
-        .map_err(|e| e.to_string())
+        UrdfSource::File(path) => {
+            UrdfRobot::<CAPACITY>::from_file(path, tip, base_link, &args.options)
+        }
+        UrdfSource::Xml(xml) => UrdfRobot::<CAPACITY>::from_str(xml, tip, base_link, &args.options),
+    }
+    .map_err(|e| e.to_string())?;
+    let inner = match args.replace {
+        Some(base) => parsed.to_robot_on(base),
+        None => parsed.to_robot(),
+    }
+    .map_err(|e| e.to_string())?;
+    // Chain frame k of a URDF link is the frame after its k-th movable joint; frame 0 is the
+    // base link. `LinkPoses` numbers the same frames, with 0 the arm base (base ∘ mount).
+    let frames = parsed
+        .links
+        .iter()
+        .map(|l| (l.name.clone(), l.frame, l.offset))
+        .collect();
+    Ok(PyMobileManipulator {
+        inner,
+        joint_names: parsed.joint_names,
+        frames,
+    })
 }
 
 fn vec3(v: Vector3<f64>) -> [f64; 3] {
@@ -331,21 +382,59 @@ fn vec3(v: Vector3<f64>) -> [f64; 3] {
 
 #[pymethods]
 impl PyMobileManipulator {
-    /// Loads the chain `base_link` → `tip_link` from a URDF file path (str or os.PathLike)
-    /// or from URDF XML text (a str starting with `<`), and mounts it on `cart` (the default
-    /// cart if None) or on `base` at `mount` (see `iiwa14`). Raises `UrdfError` for any
-    /// problem with the description.
+    /// Loads a robot from a URDF file path (str or os.PathLike) or URDF XML text (a str
+    /// starting with `<`): the chain from `base_link` (the file's root if None) to
+    /// `tip_link`, mounted at the transform the file gives from `base_link` to the first
+    /// movable joint (nothing added), on the base the file describes.
+    ///
+    /// `base` is "auto" (two continuous wheel joints on the base link, axes along its y and
+    /// mirrored in y, make a differential drive; otherwise fixed), "fixed", "diff_drive" or
+    /// "omni", or a base object (`DiffDriveCart`, `FixedBase`, `OmniBase`) that replaces
+    /// the file's. `wheel_radius`, `half_track`, `offset`, `max_wheel_speed` (rad/s) and
+    /// `max_body_velocity` ((vx, vy, omega) for "omni") replace what the file says. Raises
+    /// `UrdfError` for any problem with the description, naming what is missing.
     #[staticmethod]
-    #[pyo3(signature = (path_or_xml, base_link, tip_link, cart=None, base=None, mount=None))]
+    #[pyo3(signature = (path_or_xml, tip_link, base_link=None, base=None, *, wheel_radius=None, half_track=None, offset=None, max_wheel_speed=None, max_body_velocity=None))]
+    #[allow(clippy::too_many_arguments)]
     fn from_urdf(
         path_or_xml: &Bound<'_, PyAny>,
-        base_link: &str,
         tip_link: &str,
-        cart: Option<&Bound<'_, PyDiffDriveCart>>,
+        base_link: Option<&str>,
         base: Option<&Bound<'_, PyAny>>,
-        mount: Option<&Bound<'_, PyAny>>,
+        wheel_radius: Option<f64>,
+        half_track: Option<f64>,
+        offset: Option<f64>,
+        max_wheel_speed: Option<f64>,
+        max_body_velocity: Option<(f64, f64, f64)>,
     ) -> PyResult<Self> {
-        let (base, mount) = base_and_mount(cart, base, mount)?;
+        let mut options = BaseOptions {
+            wheel_radius,
+            half_track,
+            offset,
+            max_wheel_speed,
+            max_body_velocity: max_body_velocity.map(|(a, b, c)| [a, b, c]),
+            ..BaseOptions::default()
+        };
+        let mut replace = None;
+        match base.filter(|b| !b.is_none()) {
+            None => {}
+            Some(b) => {
+                if let Ok(kind) = b.cast::<PyString>() {
+                    let kind = kind.to_cow()?;
+                    options.kind = kind.parse::<BaseKind>().map_err(|_| {
+                        value_error(
+                            "base",
+                            format!(
+                                "expected \"auto\", \"fixed\", \"diff_drive\", \"omni\" or a base object, got {kind:?}"
+                            ),
+                        )
+                    })?;
+                } else {
+                    replace = Some(read_base(b)?);
+                    options.kind = BaseKind::Fixed;
+                }
+            }
+        }
         let source = if let Ok(s) = path_or_xml.cast::<PyString>() {
             let s = s.to_cow()?;
             if s.trim_start().starts_with('<') {
@@ -362,9 +451,71 @@ impl PyMobileManipulator {
             })?;
             UrdfSource::File(path)
         };
-        let (chain, joint_names) =
-            load_urdf(&source, base_link, tip_link).map_err(UrdfError::new_err)?;
-        Self::from_chain(base, mount, chain, joint_names)
+        load_urdf(
+            &source,
+            tip_link,
+            base_link,
+            &UrdfBaseArgs { options, replace },
+        )
+        .map_err(UrdfError::new_err)
+    }
+
+    /// Names `frame` accepts: the links whose pose the chain determines (their URDF names),
+    /// "base" and "iiwa_link_0".."iiwa_link_ee" for the built-in arm, and "tool" after
+    /// `with_tool`.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.frames.iter().map(|f| f.0.clone()).collect()
+    }
+
+    /// World pose (4×4) of the frame `name` (see `frame_names`) at `state`.
+    fn frame<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        state: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (_, k, offset) = self.frames.iter().find(|f| f.0 == name).ok_or_else(|| {
+            value_error(
+                "name",
+                format!(
+                    "no frame {name:?} on this robot; it has {:?}",
+                    self.frame_names()
+                ),
+            )
+        })?;
+        let s = self.read_state(state, "state")?;
+        let poses = self.inner.link_poses(&s);
+        let body = if *k == 0 {
+            mm_kinematics::collision::Body::Cart
+        } else {
+            mm_kinematics::collision::Body::Link(*k)
+        };
+        let at = poses
+            .get(body)
+            .ok_or_else(|| value_error("name", format!("frame {name:?} is not on the chain")))?;
+        homogeneous(py, at.compose(offset).to_isometry())
+    }
+
+    /// The same robot with a fixed `tool` transform (4×4) after the tip: `forward`,
+    /// `forward_pose` and the solvers then track the tool point.
+    fn with_tool(&self, tool: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let tool = read_transform(tool, "tool")?;
+        let inner = self
+            .inner
+            .clone()
+            .with_tool(tool)
+            .map_err(|e| value_error("tool", e))?;
+        let mut frames = self.frames.clone();
+        frames.push(("tool".to_owned(), self.inner.dof(), {
+            let tip = self.inner.arm().tip_frame();
+            tip.compose(&tool)
+        }));
+        Ok(Self {
+            inner,
+            joint_names: self.joint_names.clone(),
+            frames,
+        })
     }
 
     /// Number of arm joints m (the state has m + 3 entries).
@@ -628,13 +779,16 @@ pub fn iiwa14(
     mount: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyMobileManipulator> {
     let (base, mount) = base_and_mount(cart, base, mount)?;
+    let chain = mm_kinematics::iiwa14_chain::<CAPACITY>();
+    let frames = iiwa14_frames(&chain, &mount);
     PyMobileManipulator::from_chain(
         base,
         mount,
-        mm_kinematics::iiwa14_chain::<CAPACITY>(),
+        chain,
         mm_kinematics::IIWA14_JOINT_NAMES
             .iter()
             .map(|s| (*s).to_owned())
             .collect(),
+        frames,
     )
 }

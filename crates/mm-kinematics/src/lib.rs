@@ -10,7 +10,9 @@
 //!   (eq. 2, whose mount is the cart height L).
 //! - [`iiwa14()`]: the KUKA LBR iiwa 14 R820 on the default cart, built in.
 //! - [`collision`]: obstacles, the robot's collision model and the clearance between them.
-//! - With the `urdf` feature (default), chains are read from URDF by base and tip link.
+//! - With the `urdf` feature (default), chains are read from URDF by base and tip link
+//!   ([`UrdfChain`]), and whole robots by tip link ([`UrdfRobot`]: mount, links by name,
+//!   collision primitives and the base the file describes).
 //!
 //! The core is `#![no_std]` and never allocates; fixed capacities are const generics.
 //!
@@ -46,7 +48,11 @@ pub use joint::{Joint, JointKind};
 pub use math::RigidTransform;
 pub use robot::{MobileManipulator, RobotState};
 #[cfg(feature = "urdf")]
-pub use urdf::{LinkRole, UrdfChain, UrdfError, UrdfErrorKind};
+pub use urdf::{
+    BaseDescription, BaseKind, BaseOptions, CollisionGeometry, DiffDriveBase, LinkCollision,
+    LinkRole, MecanumDescription, OmniBaseDescription, RobotLink, UrdfChain, UrdfError,
+    UrdfErrorKind, UrdfRobot, WheelRadiusSource,
+};
 
 /// The types most users need.
 pub mod prelude {
