@@ -119,13 +119,14 @@ fn mobile_manipulators_match_pinocchio_in_the_world() {
             );
             // And so does the whole robot on the base the file describes, through the state
             // Θ = [x, y, ψ, q]: forward and forward_pose.
-            let mut state = RobotState::<N>::default();
-            state.cart = CartPose {
-                x: b[0],
-                y: b[1],
-                psi: b[2],
+            let state = RobotState::<N> {
+                cart: CartPose {
+                    x: b[0],
+                    y: b[1],
+                    psi: b[2],
+                },
+                q,
             };
-            state.q = q;
             let p = mobile.forward(&state);
             let want = numbers(&s["links"][tip]["position"]);
             let dp = (p - Vector3::new(want[0], want[1], want[2])).norm();
