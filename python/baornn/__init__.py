@@ -5,7 +5,9 @@ tracks a reference path of its tip. Every control tick a solver picks the next s
 Θ = [x, y, psi, q1..qm] minimising ‖x_ref − F(Θ)‖ under joint limits, wheel-speed limits
 and the nonholonomic constraint. The solvers (BAORNN, the beetle antennae olfactory RNN, and
 PSO as the reference) and the kinematics run in Rust (`baornn._baornn`); plotting
-(`baornn.plot`) and the paper reproduction (`python -m baornn reproduce`) are Python.
+(`baornn.plot`), animations (`baornn.animate`), rerun recordings (`baornn.viz`, extra
+`baornn[viz]`), sweeps on local cores or a Dask or Ray cluster (`baornn.sweep`) and the paper
+reproduction (`python -m baornn reproduce`) are Python.
 
     >>> import baornn
     >>> robot = baornn.iiwa14()
@@ -15,6 +17,8 @@ PSO as the reference) and the kinematics run in Rust (`baornn._baornn`); plottin
     >>> run.states.shape
     (100, 10)
 """
+
+import importlib.metadata as _metadata
 
 from ._baornn import (
     CAPACITY,
@@ -31,8 +35,15 @@ from ._baornn import (
     paper_trajectories,
     track,
 )
+from .sweeps import RunRecord, sweep
+
+try:
+    __version__ = _metadata.version("baornn")
+except _metadata.PackageNotFoundError:  # imported from a source tree that was never installed
+    __version__ = "0+unknown"
 
 __all__ = [
+    "__version__",
     "CAPACITY",
     "SOLVERS",
     "SWARM_CAPACITY",
@@ -40,10 +51,12 @@ __all__ = [
     "DiffDriveCart",
     "MobileManipulator",
     "Run",
+    "RunRecord",
     "StepResult",
     "Trajectory",
     "UrdfError",
     "iiwa14",
     "paper_trajectories",
+    "sweep",
     "track",
 ]

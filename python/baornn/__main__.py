@@ -1,5 +1,5 @@
-"""Command line: `python -m baornn COMMAND [...]` (see `baornn.reproduce` and
-`baornn.frontier`)."""
+"""Command line: `python -m baornn COMMAND [...]` (see `baornn.reproduce`,
+`baornn.frontier`, `baornn.viz` and `baornn.animate`)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,19 @@ commands:
               figures (python -m baornn reproduce --help for its options)
   frontier    settled tracking error against CPU time per tick for every solver over a
               range of budgets, at Ts = 0.01 s and 0.001 s (python -m baornn frontier --help)
+  view        one run as a rerun recording (.rrd) or streamed to the viewer; needs
+              pip install 'baornn[viz]' (python -m baornn view --help)
+  animate     one run as a 3D animation, .gif or .mp4 (python -m baornn animate --help)
+
+reproduce and frontier take --executor local|dask://HOST:PORT|ray|ray://HOST:PORT.
 """
+
+COMMANDS = {
+    "reproduce": "baornn.reproduce",
+    "frontier": "baornn.frontier",
+    "view": "baornn.viz",
+    "animate": "baornn.animate",
+}
 
 
 def main(argv=None):
@@ -22,14 +34,15 @@ def main(argv=None):
         print(USAGE, end="")
         return 0 if argv else 2
     command, rest = argv[0], argv[1:]
-    if command == "reproduce":
-        from baornn.reproduce import main as reproduce
+    if command in COMMANDS:
+        import importlib
 
-        return reproduce(rest)
-    if command == "frontier":
-        from baornn.frontier import main as frontier
+        return importlib.import_module(COMMANDS[command]).main(rest)
+    if command in ("--version", "version"):
+        import baornn
 
-        return frontier(rest)
+        print(f"baornn {baornn.__version__}")
+        return 0
     print(f"unknown command {command!r}\n\n{USAGE}", end="", file=sys.stderr)
     return 2
 

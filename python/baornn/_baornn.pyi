@@ -4,13 +4,29 @@ crates/baornn-py/src)."""
 from __future__ import annotations
 
 import os
-from typing import Literal, Sequence, Union, overload
+from typing import Literal, Sequence, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
 
-FloatArray = npt.NDArray[np.float64]
-ArrayLike = Union[npt.ArrayLike, Sequence[float]]
+_FloatArray = npt.NDArray[np.float64]
+_ArrayLike = Union[npt.ArrayLike, Sequence[float]]
+
+__all__ = [
+    "CAPACITY",
+    "Controller",
+    "DiffDriveCart",
+    "MobileManipulator",
+    "Run",
+    "SOLVERS",
+    "SWARM_CAPACITY",
+    "StepResult",
+    "Trajectory",
+    "UrdfError",
+    "iiwa14",
+    "paper_trajectories",
+    "track",
+]
 
 CAPACITY: int
 """Most movable joints a robot may have (16)."""
@@ -23,22 +39,23 @@ class UrdfError(ValueError):
     """A robot description (URDF) that cannot be read: the message names the file, joint or
     element."""
 
+@final
 class DiffDriveCart:
     """A differential-drive cart (eq. 7 of the paper): wheel radius `r` (m), half wheel
     separation `R` (m), arm mount height `L` (m), offset `d` of the reference point ahead of
     the axle (m), wheel-speed limit `phi_max` (rad/s), arm base offset `mount` (m, cart frame)
     and yaw `mount_yaw` (rad)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         r: float = 0.1,
         R: float = 0.25,
         L: float = 0.4,
         d: float = 0.0,
         phi_max: float = 10.0,
-        mount: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        mount: tuple[float, float, float] = ...,  # (0.0, 0.0, 0.0); pyo3 shows it as ...
         mount_yaw: float = 0.0,
-    ) -> None: ...
+    ) -> DiffDriveCart: ...
     @property
     def r(self) -> float: ...
     @property
@@ -57,21 +74,22 @@ class DiffDriveCart:
     def max_speed(self) -> float:
         """Top forward speed r·phi_max, m/s."""
     def wheel_speeds_between(
-        self, start: ArrayLike, end: ArrayLike, dt: float
+        self, start: _ArrayLike, end: _ArrayLike, dt: float
     ) -> tuple[float, float]:
         """Wheel speeds (left, right), rad/s, carrying pose (x, y, psi) `start` to `end` in
         `dt` s."""
-    def step_residual(self, start: ArrayLike, end: ArrayLike) -> float:
+    def step_residual(self, start: _ArrayLike, end: _ArrayLike) -> float:
         """Side-slip of a step, m: zero when the wheels can drive it (discrete eq. 8)."""
-    def nonholonomic_residual(self, psi: float, velocity: ArrayLike) -> float:
+    def nonholonomic_residual(self, psi: float, velocity: _ArrayLike) -> float:
         """h = ẋ sin ψ − ẏ cos ψ + d ψ̇ (eq. 8)."""
     def velocity(self, psi: float, wheels: tuple[float, float]) -> tuple[float, float, float]:
         """(ẋ, ẏ, ψ̇) of the reference point for wheel speeds (left, right) (eq. 7)."""
     def integrate(
-        self, pose: ArrayLike, wheels: tuple[float, float], dt: float
+        self, pose: _ArrayLike, wheels: tuple[float, float], dt: float
     ) -> tuple[float, float, float]:
         """Pose after `dt` s with the wheel speeds held (exact arc)."""
 
+@final
 class MobileManipulator:
     """A serial arm on a differential-drive cart; state Θ = [x, y, psi, q1..qm]."""
 
@@ -93,63 +111,64 @@ class MobileManipulator:
     @property
     def joint_kinds(self) -> list[str]: ...
     @property
-    def lower(self) -> FloatArray: ...
+    def lower(self) -> _FloatArray: ...
     @property
-    def upper(self) -> FloatArray: ...
+    def upper(self) -> _FloatArray: ...
     @property
-    def max_velocity(self) -> FloatArray: ...
+    def max_velocity(self) -> _FloatArray: ...
     @property
     def cart(self) -> DiffDriveCart: ...
-    def forward(self, state: ArrayLike) -> FloatArray:
+    def forward(self, state: _ArrayLike) -> _FloatArray:
         """World tip position (3,) of a state (m + 3,)."""
-    def forward_pose(self, state: ArrayLike) -> FloatArray:
+    def forward_pose(self, state: _ArrayLike) -> _FloatArray:
         """World tip pose, 4×4."""
-    def arm_forward(self, q: ArrayLike) -> FloatArray:
+    def arm_forward(self, q: _ArrayLike) -> _FloatArray:
         """Tip position (3,) in the arm's base frame for joints q (m,)."""
-    def arm_pose(self, q: ArrayLike) -> FloatArray:
+    def arm_pose(self, q: _ArrayLike) -> _FloatArray:
         """Tip pose in the arm's base frame, 4×4."""
-    def frame_positions(self, state: ArrayLike) -> FloatArray:
+    def frame_positions(self, state: _ArrayLike) -> _FloatArray:
         """World positions (m + 2, 3) of the arm base, each joint frame and the tip."""
-    def arm_base(self, state: ArrayLike) -> FloatArray:
+    def arm_base(self, state: _ArrayLike) -> _FloatArray:
         """World position (3,) of the arm base."""
-    def home(self) -> FloatArray:
+    def home(self) -> _FloatArray:
         """The initial state (m + 3,)."""
-    def within_limits(self, state: ArrayLike, tol: float = 1e-12) -> bool: ...
-    def _timed_forward(self, state: ArrayLike, n: int) -> float: ...
+    def within_limits(self, state: _ArrayLike, tol: float = 1e-12) -> bool: ...
+    def _timed_forward(self, state: _ArrayLike, n: int) -> float: ...
 
 def iiwa14(cart: DiffDriveCart | None = None) -> MobileManipulator:
     """The KUKA LBR iiwa 14 R820 on `cart` (default cart if None)."""
 
+@final
 class Trajectory:
     """A reference path x_r(t), world frame, metres."""
 
     @staticmethod
     def circle(
-        center: ArrayLike,
+        center: _ArrayLike,
         radius: float,
         period: float,
-        a: ArrayLike | None = None,
-        b: ArrayLike | None = None,
+        a: _ArrayLike | None = None,
+        b: _ArrayLike | None = None,
     ) -> Trajectory: ...
     @staticmethod
     def rectangle(
-        corners: ArrayLike, times: ArrayLike, period: float | None = None
+        corners: _ArrayLike, times: _ArrayLike, period: float | None = None
     ) -> Trajectory: ...
     @staticmethod
     def rhodonea(
-        center: ArrayLike,
+        center: _ArrayLike,
         sigma: float,
         period: float | None = None,
         k: float = 2.0,
-        a: ArrayLike | None = None,
-        b: ArrayLike | None = None,
+        a: _ArrayLike | None = None,
+        b: _ArrayLike | None = None,
     ) -> Trajectory: ...
     @staticmethod
-    def from_samples(t: ArrayLike, xyz: ArrayLike) -> Trajectory: ...
+    def from_samples(t: _ArrayLike, xyz: _ArrayLike) -> Trajectory: ...
     @overload
-    def __call__(self, t: float) -> FloatArray: ...
+    def __call__(self, t: float) -> _FloatArray: ...
     @overload
-    def __call__(self, t: ArrayLike) -> FloatArray: ...
+    def __call__(self, t: _ArrayLike) -> _FloatArray: ...
     @property
     def kind(self) -> Literal["circle", "rectangle", "rhodonea", "samples"]: ...
     @property
@@ -160,13 +179,14 @@ class Trajectory:
 def paper_trajectories() -> dict[str, Trajectory]:
     """{"circle", "rectangle", "rhodonea"}: the paper experiment's paths."""
 
+@final
 class StepResult:
     """The outcome of one Controller.step."""
 
     @property
-    def state(self) -> FloatArray: ...
+    def state(self) -> _FloatArray: ...
     @property
-    def tip(self) -> FloatArray: ...
+    def tip(self) -> _FloatArray: ...
     @property
     def objective(self) -> float: ...
     @property
@@ -174,28 +194,29 @@ class StepResult:
     @property
     def iterations(self) -> int: ...
     @property
-    def wheel_speeds(self) -> FloatArray: ...
+    def wheel_speeds(self) -> _FloatArray: ...
 
+@final
 class Controller:
     """A tracking controller (see the class docstring at run time for every parameter)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: MobileManipulator,
         solver: str = "baornn",
         ts: float = 0.01,
         seed: int | None = None,
         iterations: int | None = None,
         preset: str | None = None,
-        state: ArrayLike | None = None,
+        state: _ArrayLike | None = None,
         **params: object,
-    ) -> None: ...
-    def step(self, target: ArrayLike) -> StepResult: ...
-    def reset(self, state: ArrayLike | None = None) -> None: ...
+    ) -> Controller: ...
+    def step(self, target: _ArrayLike) -> StepResult: ...
+    def reset(self, state: _ArrayLike | None = None) -> None: ...
     @property
-    def state(self) -> FloatArray: ...
+    def state(self) -> _FloatArray: ...
     @property
-    def tip(self) -> FloatArray: ...
+    def tip(self) -> _FloatArray: ...
     @property
     def ticks(self) -> int: ...
     @property
@@ -208,27 +229,28 @@ class Controller:
     def seed(self) -> int: ...
     @property
     def params(self) -> dict[str, object]: ...
-    def _timed_steps(self, target: ArrayLike, n: int) -> float: ...
+    def _timed_steps(self, target: _ArrayLike, n: int) -> float: ...
 
+@final
 class Run:
     """A whole tracking run (tick k at t = (k + 1)·ts)."""
 
     @property
-    def t(self) -> FloatArray: ...
+    def t(self) -> _FloatArray: ...
     @property
-    def states(self) -> FloatArray: ...
+    def states(self) -> _FloatArray: ...
     @property
-    def initial_state(self) -> FloatArray: ...
+    def initial_state(self) -> _FloatArray: ...
     @property
-    def tip(self) -> FloatArray: ...
+    def tip(self) -> _FloatArray: ...
     @property
-    def reference(self) -> FloatArray: ...
+    def reference(self) -> _FloatArray: ...
     @property
-    def error(self) -> FloatArray: ...
+    def error(self) -> _FloatArray: ...
     @property
-    def objective(self) -> FloatArray: ...
+    def objective(self) -> _FloatArray: ...
     @property
-    def wheel_speeds(self) -> FloatArray: ...
+    def wheel_speeds(self) -> _FloatArray: ...
     @property
     def evaluations(self) -> npt.NDArray[np.int64]: ...
     @property
@@ -258,7 +280,7 @@ def track(
     seed: int | None = None,
     iterations: int | None = None,
     preset: str | None = None,
-    state: ArrayLike | None = None,
+    state: _ArrayLike | None = None,
     **params: object,
 ) -> Run:
     """A whole run in Rust with the GIL released; equals a loop of Controller.step."""

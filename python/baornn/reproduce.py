@@ -3,6 +3,7 @@ reference) and by DLS (damped least squares, a Jacobian baseline the paper does 
 the built-in iiwa14, with Table 1 and the figures.
 
     python -m baornn reproduce [--out DIR] [--seeds N] [--pso-seeds M] [--quick]
+                               [--executor local|dask://HOST:PORT|ray|ray://HOST:PORT]
 
 Every run uses the paper's constraint set (`preset="paper"`: joint position limits, wheel
 speeds within ±phi_max and the nonholonomic constraint; no joint velocity limits; one
@@ -18,6 +19,9 @@ draws no random numbers: every seed gives the same run), so it runs once per pat
 Wall times are those of the Rust loop of each run. PSO runs share the cores with each other
 (and with anything else the machine runs); BAORNN and DLS runs go one at a time after
 them. For speed figures use the benchmarks or `python -m baornn frontier`, not this table.
+
+`--executor dask://HOST:PORT` or `--executor ray` sends the runs to a cluster (see
+`baornn.sweeps`): the table is the same but for the wall times.
 """
 
 from __future__ import annotations
@@ -28,12 +32,11 @@ import json
 import os
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
-import baornn
+from baornn import sweeps
 
 TRAJECTORIES = ("circle", "rectangle", "rhodonea")
 SOLVERS = ("baornn", "pso", "dls")
@@ -64,54 +67,56 @@ def _log(message):
     print(message, file=sys.stderr, flush=True)
 
 
-def run_all(seeds, pso_seeds, duration, jobs=2, progress=_log):
-    """Runs every (trajectory, solver, seed): BAORNN with seeds 0..seeds-1, PSO with
-    0..pso_seeds-1 and DLS once (seed 0; it is deterministic). Returns
-    {(trajectory, solver): [Run, ...]} with the runs in seed order."""
-    robot = baornn.iiwa14()
-    paths = baornn.paper_trajectories()
+def _configs(seeds, pso_seeds, duration):
     counts = {"baornn": seeds, "pso": pso_seeds, "dls": DLS_SEEDS}
-    tasks = [
-        (name, solver, seed)
+    return [
+        {"trajectory": name, "solver": solver, "seed": seed, "duration": duration, "ts": TS,
+         "preset": "paper"}
         for solver in ("pso", "baornn", "dls")
         for name in TRAJECTORIES
         for seed in range(counts[solver])
     ]
+
+
+def run_all(seeds, pso_seeds, duration, jobs=2, progress=_log, executor=None, bar=None):
+    """Runs every (trajectory, solver, seed): BAORNN with seeds 0..seeds-1, PSO with
+    0..pso_seeds-1 and DLS once (seed 0; it is deterministic), on `executor` (see
+    `baornn.sweeps`; the default is `jobs` threads here). Returns
+    {(trajectory, solver): [RunRecord, ...]} with the runs in seed order. `bar`: a progress
+    bar (None: when stderr is a terminal); without one `progress` gets a line per PSO run."""
+    configs = _configs(seeds, pso_seeds, duration)
+    pso = [c for c in configs if c["solver"] == "pso"]
+    rest = [c for c in configs if c["solver"] != "pso"]
+    quiet = sweeps.bar_shown(bar)
     done = 0
     start = time.perf_counter()
 
-    def one(task):
-        name, solver, seed = task
-        return baornn.track(
-            robot, paths[name], duration=duration, solver=solver, ts=TS, seed=seed,
-            preset="paper",
-        )
+    def report(batch):
+        def on_result(k, rec, _done, _total):
+            nonlocal done
+            done += 1
+            c = batch[k]
+            if not quiet and (c["solver"] == "pso" or done == len(configs)):
+                progress(
+                    f"[{done}/{len(configs)}] {c['solver']} {c['trajectory']} seed {c['seed']}: "
+                    f"{rec.wall_time:.2f} s in the loop, {time.perf_counter() - start:.1f} s "
+                    "so far"
+                )
+        return on_result
 
-    results = {}
-
-    def report(task, run):
-        nonlocal done
-        results[task] = run
-        done += 1
-        name, solver, seed = task
-        if solver == "pso" or done == len(tasks):
-            progress(
-                f"[{done}/{len(tasks)}] {solver} {name} seed {seed}: "
-                f"{run.wall_time:.2f} s in the loop, {time.perf_counter() - start:.1f} s so far"
-            )
-
-    pso = [t for t in tasks if t[1] == "pso"]
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        for task, run in zip(pso, pool.map(one, pso)):
-            report(task, run)
-    # BAORNN and DLS runs take milliseconds: one at a time, after the pool, so that their
-    # wall times are not taken while PSO runs share the cores.
-    for task in tasks:
-        if task[1] != "pso":
-            report(task, one(task))
+    local = sweeps.parse(executor)[0] == "local"
+    with sweeps.executor(executor, jobs) as pool:
+        results = sweeps.sweep(pso, pool, fn=sweeps.record, progress=bar,
+                               on_result=report(pso), desc="PSO runs")
+        # BAORNN and DLS runs take milliseconds: here, one at a time after PSO, so that their
+        # wall times are not taken while PSO runs share the cores; on a cluster, there.
+        results += sweeps.sweep(rest, pool if not local else None, jobs=1, fn=sweeps.record,
+                                progress=bar, on_result=report(rest),
+                                desc="BAORNN and DLS runs")
     grouped = {}
-    for (name, solver, _seed), run in sorted(results.items()):
-        grouped.setdefault((name, solver), []).append(run)
+    for c, rec in sorted(zip(pso + rest, results),
+                         key=lambda cr: (cr[0]["trajectory"], cr[0]["solver"], cr[0]["seed"])):
+        grouped.setdefault((c["trajectory"], c["solver"]), []).append(rec)
     return grouped
 
 
@@ -234,6 +239,7 @@ def main(argv=None):
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                         help="runs in parallel (default: min(2, cores))")
     parser.add_argument("--no-figures", action="store_true", help="write the tables only")
+    sweeps.add_executor_argument(parser)
     args = parser.parse_args(argv)
     base = QUICK if args.quick else DEFAULTS
     seeds = base["seeds"] if args.seeds is None else args.seeds
@@ -245,6 +251,10 @@ def main(argv=None):
         parser.error(f"--duration must be a number of seconds above the {SETTLE:g} s settling window")
     if args.jobs < 1:
         parser.error("--jobs must be at least 1")
+    try:
+        sweeps.parse(args.executor)
+    except ValueError as e:
+        parser.error(f"--{e}")
 
     config = {
         "seeds": seeds,
@@ -256,12 +266,18 @@ def main(argv=None):
         "preset": "paper",
         "robot": "iiwa14 (built in), default cart",
         "jobs": args.jobs,
+        "executor": args.executor,
         "command": "python -m baornn reproduce " + " ".join(argv if argv is not None else sys.argv[1:]),
     }
     start = time.perf_counter()
     _log(f"tracking {len(TRAJECTORIES)} paths: BAORNN x {seeds} seeds, PSO x {pso_seeds} seeds, "
-         f"DLS x 1 (deterministic), {duration:g} s each, PSO {args.jobs} at a time")
-    grouped = run_all(seeds, pso_seeds, duration, jobs=args.jobs)
+         f"DLS x 1 (deterministic), {duration:g} s each, "
+         + (f"PSO {args.jobs} at a time" if args.executor == "local" else f"on {args.executor}"))
+    try:
+        grouped = run_all(seeds, pso_seeds, duration, jobs=args.jobs, executor=args.executor)
+    except (ConnectionError, ImportError) as e:
+        # Nothing is written before every run is back, so --out is left as it was.
+        parser.exit(2, f"{parser.prog}: error: {e}\n")
     rows = summarise(grouped)
     tables = write_tables(rows, grouped, args.out, config)
     print(markdown_table(rows))

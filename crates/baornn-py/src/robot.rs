@@ -208,6 +208,30 @@ impl PyDiffDriveCart {
             .map(|o| o.get().inner == self.inner)
             .unwrap_or(false)
     }
+
+    /// Pickling: the constructor and its arguments (the constructor stores them as given, so
+    /// the copy is equal).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (
+        Bound<'py, pyo3::types::PyType>,
+        (f64, f64, f64, f64, f64, (f64, f64, f64), f64),
+    ) {
+        let c = slf.get();
+        (
+            slf.get_type(),
+            (
+                c.r(),
+                c.R(),
+                c.L(),
+                c.d(),
+                c.phi_max(),
+                c.mount(),
+                c.mount_yaw(),
+            ),
+        )
+    }
 }
 
 fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<CartPose> {
@@ -227,6 +251,24 @@ fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<CartPose> {
 pub struct PyMobileManipulator {
     pub(crate) inner: MobileManipulator<CAPACITY>,
     pub(crate) joint_names: Vec<String>,
+    /// Where the arm came from, so that the robot pickles (to a Dask or Ray worker).
+    pub(crate) source: RobotSource,
+}
+
+/// The description a robot was built from: what `__reduce__` hands to the unpickler.
+#[derive(Clone)]
+pub(crate) enum RobotSource {
+    /// `iiwa14(cart)`.
+    Iiwa14,
+    /// `MobileManipulator.from_urdf(xml, base_link, tip_link, cart)`: the URDF text itself,
+    /// so that a worker without the file rebuilds the same chain.
+    Urdf {
+        xml: String,
+        base_link: String,
+        tip_link: String,
+    },
+    /// A URDF file that could not be read back after loading; pickling says so.
+    Unreadable(String),
 }
 
 impl PyMobileManipulator {
@@ -265,9 +307,14 @@ impl PyMobileManipulator {
         cart: DiffDriveCart,
         chain: SerialChain<CAPACITY>,
         joint_names: Vec<String>,
+        source: RobotSource,
     ) -> PyResult<Self> {
         let inner = MobileManipulator::new(cart, chain).map_err(|e| value_error("cart", e))?;
-        Ok(Self { inner, joint_names })
+        Ok(Self {
+            inner,
+            joint_names,
+            source,
+        })
     }
 }
 
@@ -340,7 +387,20 @@ impl PyMobileManipulator {
         };
         let (chain, joint_names) =
             load_urdf(&source, base_link, tip_link).map_err(UrdfError::new_err)?;
-        Self::from_chain(cart, chain, joint_names)
+        let xml = match source {
+            UrdfSource::Xml(xml) => Ok(xml),
+            UrdfSource::File(path) => std::fs::read_to_string(&path)
+                .map_err(|e| format!("{} could not be read back: {e}", path.display())),
+        };
+        let source = match xml {
+            Ok(xml) => RobotSource::Urdf {
+                xml,
+                base_link: base_link.to_owned(),
+                tip_link: tip_link.to_owned(),
+            },
+            Err(why) => RobotSource::Unreadable(why),
+        };
+        Self::from_chain(cart, chain, joint_names, source)
     }
 
     /// Number of arm joints m (the state has m + 3 entries).
@@ -501,6 +561,33 @@ impl PyMobileManipulator {
         Ok(start.elapsed().as_secs_f64())
     }
 
+    /// Pickling: the built-in iiwa14 as `iiwa14(cart)`, a URDF robot as `from_urdf` on its
+    /// URDF text (the file is not needed where it is unpickled).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let py = slf.py();
+        let me = slf.get();
+        let cart = Bound::new(py, me.cart())?;
+        match &me.source {
+            RobotSource::Iiwa14 => Ok((
+                py.import("baornn._baornn")?.getattr("iiwa14")?,
+                pyo3::types::PyTuple::new(py, [cart])?,
+            )),
+            RobotSource::Urdf {
+                xml,
+                base_link,
+                tip_link,
+            } => Ok((
+                slf.get_type().getattr("from_urdf")?,
+                (xml.as_str(), base_link.as_str(), tip_link.as_str(), cart).into_pyobject(py)?,
+            )),
+            RobotSource::Unreadable(why) => Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "this MobileManipulator cannot be pickled: its URDF {why}"
+            ))),
+        }
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "MobileManipulator(dof={}, joints={:?}, cart={})",
@@ -535,5 +622,6 @@ pub fn iiwa14(cart: Option<&Bound<'_, PyDiffDriveCart>>) -> PyResult<PyMobileMan
             .iter()
             .map(|s| (*s).to_owned())
             .collect(),
+        RobotSource::Iiwa14,
     )
 }

@@ -256,6 +256,87 @@ impl PyTrajectory {
         Ok(d)
     }
 
+    /// Pickling: the kind and the exact fields (`params`), so that a trajectory sent to a
+    /// worker process evaluates bit for bit as here.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (&'static str, Bound<'py, PyDict>))> {
+        let params = slf.get().params(slf.py())?;
+        Ok((
+            slf.get_type().getattr("_unpickle")?,
+            (slf.get().path.kind(), params),
+        ))
+    }
+
+    /// The inverse of `__reduce__`: checks the fields as the constructors do, then keeps the
+    /// plane vectors exactly as pickled (orthonormalising them again could move a bit).
+    #[staticmethod]
+    fn _unpickle(kind: &str, params: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+            params
+                .get_item(key)?
+                .ok_or_else(|| value_error("params", format!("no {key:?} for a {kind}")))
+        };
+        let exact = |kept: &mut Vector3<f64>, given: Vector3<f64>, name: &str| {
+            if (*kept - given).amax() > 1e-12 {
+                return Err(value_error(
+                    name,
+                    "not an orthonormal pair (not a pickled Trajectory)",
+                ));
+            }
+            *kept = given;
+            Ok(())
+        };
+        let path = match kind {
+            "circle" => {
+                let (a, b) = (vec3(&get("a")?, "a")?, vec3(&get("b")?, "b")?);
+                let mut c = Circle::new(
+                    vec3(&get("center")?, "center")?,
+                    get("radius")?.extract()?,
+                    get("period")?.extract()?,
+                    a,
+                    b,
+                )
+                .map_err(|e| core_error("circle", e))?;
+                exact(&mut c.a, a, "a")?;
+                exact(&mut c.b, b, "b")?;
+                Path::Circle(c)
+            }
+            "rhodonea" => {
+                let (a, b) = (vec3(&get("a")?, "a")?, vec3(&get("b")?, "b")?);
+                let mut r = Rhodonea::new(
+                    vec3(&get("center")?, "center")?,
+                    get("sigma")?.extract()?,
+                    get("k")?.extract()?,
+                    get("period")?.extract()?,
+                    a,
+                    b,
+                )
+                .map_err(|e| core_error("rhodonea", e))?;
+                exact(&mut r.a, a, "a")?;
+                exact(&mut r.b, b, "b")?;
+                Path::Rhodonea(r)
+            }
+            "rectangle" => {
+                let times = get("times")?;
+                let t = read_any_vector(&times, "times")?;
+                return Self::rectangle(&get("corners")?, &times, Some(get("period")?.extract()?))
+                    .and_then(|r| match t.len() {
+                        4 => Ok(r),
+                        n => Err(value_error("times", format!("expected 4 values, got {n}"))),
+                    });
+            }
+            "samples" => return Self::from_samples(&get("t")?, &get("xyz")?),
+            other => {
+                return Err(value_error(
+                    "kind",
+                    format!("expected circle, rectangle, rhodonea or samples, got {other:?}"),
+                ))
+            }
+        };
+        Ok(Self { path })
+    }
+
     fn __repr__(&self) -> String {
         match &self.path {
             Path::Circle(c) => format!(

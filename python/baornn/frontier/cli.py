@@ -1,0 +1,155 @@
+"""`python -m baornn frontier`: the command line of the frontier."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import baornn
+from baornn import sweeps
+
+from .planning import DEFAULTS, QUICK, TRAJECTORIES, _check_settings, budgets, plan
+from .report import conclusions, markdown_table, summarise, write_outputs
+from .running import _log, run_points
+
+
+def _list(text, parse):
+    if text.strip().lower() in ("", "none"):
+        return ()
+    return tuple(parse(v) for v in text.split(","))
+
+
+def main(argv=None):
+    """Entry point of `python -m baornn frontier`; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = argparse.ArgumentParser(
+        prog="python -m baornn frontier",
+        description="Settled tracking error against CPU time per tick for BAORNN, PSO and DLS "
+        "over a range of budgets on the paper's three paths; writes frontier.md, .csv, .json "
+        "and .png.",
+    )
+    d, q = DEFAULTS, QUICK
+    parser.add_argument("--out", type=Path, default=Path("out"),
+                        help="output folder (default: ./out)")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"fewer budgets, {q['seeds']} seed, {q['duration']:g} s runs: "
+                        "a smoke test")
+    parser.add_argument("--seeds", type=int, default=None,
+                        help=f"BAORNN seeds per path (default {d['seeds']}, --quick "
+                        f"{q['seeds']}); DLS runs once, it is deterministic")
+    parser.add_argument("--pso-seeds", type=int, default=None,
+                        help=f"PSO seeds per path (default {d['pso_seeds']}, --quick "
+                        f"{q['pso_seeds']})")
+    parser.add_argument("--duration", type=float, default=None,
+                        help=f"seconds per run (default {d['duration']:g}, --quick "
+                        f"{q['duration']:g})")
+    parser.add_argument("--preset", default=None,
+                        help="constraint set(s): paper, default or paper,default "
+                        "(default: paper)")
+    parser.add_argument("--ts", default=None,
+                        help="tick periods, s, comma-separated (default 0.01,0.001)")
+    parser.add_argument("--baornn", default=None,
+                        help="BAORNN iterations per tick, comma-separated, or none "
+                        f"(default {','.join(map(str, d['baornn']))})")
+    parser.add_argument("--pso", default=None,
+                        help="PSO budgets SWARMxITERATIONS or default, comma-separated, or "
+                        f"none (default {','.join(d['pso'])})")
+    parser.add_argument("--dls", default=None,
+                        help="DLS iterations per tick, comma-separated, or none "
+                        f"(default {','.join(map(str, d['dls']))})")
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                        help="runs at a time (default: min(2, cores))")
+    parser.add_argument("--no-figure", action="store_true", help="skip frontier.png")
+    sweeps.add_executor_argument(parser)
+    args = parser.parse_args(argv)
+    base = QUICK if args.quick else DEFAULTS
+
+    def pick(value, key, parse, option):
+        if value is None:
+            return base[key]
+        try:
+            return _list(value, parse)
+        except ValueError:
+            parser.error(f"{option}: cannot read {value!r}")
+
+    # The library's errors name the argument ("baornn: ...", "presets: ..."): the same
+    # name as an option.
+    options = {"presets": "preset", "budgets": "baornn/--pso/--dls",
+               "pso_seeds": "pso-seeds"}
+    try:
+        points = budgets(
+            pick(args.baornn, "baornn", str, "--baornn"),
+            pick(args.pso, "pso", str, "--pso"),
+            pick(args.dls, "dls", str, "--dls"),
+        )
+        ts_values = pick(args.ts, "ts", float, "--ts")
+        presets = pick(args.preset, "presets", str, "--preset")
+        seeds = base["seeds"] if args.seeds is None else args.seeds
+        pso_seeds = base["pso_seeds"] if args.pso_seeds is None else args.pso_seeds
+        duration = base["duration"] if args.duration is None else args.duration
+        _check_settings(ts_values, presets, seeds, pso_seeds, duration, args.jobs)
+        sweeps.parse(args.executor)
+    except (ValueError, TypeError) as e:
+        name, _, rest = str(e).partition(": ")
+        parser.error(f"--{options.get(name, name)}: {rest}")
+
+    tasks = plan(points, ts_values, presets, seeds, pso_seeds)
+    robot = baornn.iiwa14()
+    cpu0 = time.thread_time_ns()
+    fk_wall = robot._timed_forward(robot.home(), 200_000)
+    fk_ns = (time.thread_time_ns() - cpu0) / 200_000
+    _log(f"frontier: {len(points)} budgets x {len(ts_values)} Ts x {len(presets)} preset(s) x "
+         f"{len(TRAJECTORIES)} paths, seeds 0..{seeds - 1} (BAORNN), 0..{pso_seeds - 1} "
+         f"(PSO), 0 (DLS): {len(tasks)} runs of "
+         f"{duration:g} s, " + (f"{args.jobs} at a time" if args.executor == "local"
+                                else f"on {args.executor}"))
+    start = time.perf_counter()
+    try:
+        records = run_points(points, ts_values, presets, seeds, pso_seeds, duration, args.jobs,
+                             executor=args.executor)
+    except (ConnectionError, ImportError) as e:
+        # Nothing is written before every run is back, so --out is left as it was.
+        parser.exit(2, f"{parser.prog}: error: {e}\n")
+    elapsed = time.perf_counter() - start
+    rows = summarise(records)
+    lines = conclusions(rows)
+    load = os.getloadavg() if hasattr(os, "getloadavg") else None
+    config = {
+        "command": "python -m baornn frontier " + " ".join(argv),
+        "ts": list(ts_values),
+        "presets": list(presets),
+        "seeds": seeds,
+        "pso_seeds": pso_seeds,
+        "dls_seeds": 1,
+        "duration": duration,
+        "settle": SETTLE,
+        "goal_g": GOAL_G,
+        "goal_us": GOAL_US,
+        "jobs": args.jobs,
+        "executor": args.executor,
+        "runs": len(records),
+        "elapsed_s": elapsed,
+        "cpu_s": sum(r["cpu_s"] for r in records),
+        "forward_kinematics_ns": fk_ns,
+        "forward_kinematics_wall_ns": fk_wall / 200_000 * 1e9,
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores"
+        + (f", load average {load[0]:.1f} at the end" if load else ""),
+        "robot": "iiwa14 (built in), default cart",
+    }
+    paths = write_outputs(rows, records, lines, args.out, config, figure=not args.no_figure)
+    print(markdown_table(rows))
+    print()
+    for line in lines:
+        print(f"- {line}")
+    _log(f"wrote {', '.join(p.name for p in paths)} to {args.out}: {len(records)} runs in "
+         f"{elapsed:.1f} s wall ({config['cpu_s']:.1f} s CPU in the runs), "
+         f"{time.perf_counter() - start:.1f} s in all")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
