@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
-# The Python side of the test suite: build a fresh release wheel, install it (with its
-# dependencies), and run python/tests against the installed package, so that what is tested
-# is what `pip install .` ships, not the source tree.
+# The Python side of the test suite: build what a release ships (scripts/build-dist.sh: the
+# manylinux2014 wheel, checked with auditwheel, and the sdist), install the wheel with its
+# test extra into a fresh virtual environment, and run python/tests against it, so that what
+# is tested is what users install, not the source tree.
+#
+# Nothing is installed into the system's Python (PEP 668): the build uses .venv-build and
+# the tests .venv-test (remade on every run; pip's cache keeps that quick), both under the
+# repository and ignored by git.
 #
 # Release, not debug: the reproduction test runs full PSO tracking loops. From a clean
 # target folder `maturin build --release` took 2 min 24 s on the 2-core machine with other
@@ -10,26 +15,20 @@ set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
-export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target-py}"
 export MPLBACKEND=Agg
 export PIP_ROOT_USER_ACTION=ignore PIP_DISABLE_PIP_VERSION_CHECK=1
 python=${PYTHON:-python3}
+venv=${TEST_VENV:-$root/.venv-test}
 
-if ! command -v maturin >/dev/null 2>&1; then
-    "$python" -m pip install --quiet 'maturin>=1.9.4,<2'
-fi
+bash "$root/scripts/build-dist.sh"
+wheel=$(ls "$root"/dist/baornn-*.whl)
 
-wheels=$(mktemp -d)
-trap 'rm -rf "$wheels"' EXIT
-maturin build --release --interpreter "$python" --out "$wheels"
-wheel=$(ls "$wheels"/baornn-*.whl)
-
-# The wheel itself is always reinstalled; numpy, matplotlib and pytest only when missing.
-"$python" -m pip install --quiet --force-reinstall --no-deps "$wheel"
-"$python" -m pip install --quiet "${wheel}[test]"
+rm -rf "$venv"
+"$python" -m venv "$venv"
+"$venv/bin/python" -m pip install --quiet "${wheel}[test]"
 
 # From python/tests with importlib imports: the source package python/baornn is not on
 # sys.path, so `import baornn` is the installed wheel (conftest prints where it came from).
 cd "$root/python/tests"
-"$python" -c 'import baornn, sys; f = baornn.__file__; print("testing", f); sys.exit("site-packages" not in f)'
-"$python" -m pytest --import-mode=importlib -p no:cacheprovider "$@" .
+"$venv/bin/python" -c 'import baornn, sys; f = baornn.__file__; print("testing", f); sys.exit("site-packages" not in f)'
+"$venv/bin/python" -m pytest --import-mode=importlib -p no:cacheprovider -rs "$@" .

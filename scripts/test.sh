@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Every check of the project, in the order CI runs them: formatting, lints, the Rust tests,
-# the no_std link check, then the Python package's tests. Needs Rust (with rustfmt and
-# clippy) and Python 3 with pip; everything else is fetched by cargo and pip.
+# the no_std link check, the docs, then the Python package's tests (on the manylinux wheel,
+# in a fresh virtual environment). Needs Rust (with rustfmt and clippy) and Python 3 with
+# venv and pip (Debian/Ubuntu: apt-get install python3-venv); everything else is fetched by
+# cargo and pip into the repository's target and .venv-* folders, never the system.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -37,8 +39,13 @@ step bash ci/no-std-check.sh
 step env CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}/no-std-check" \
     cargo clippy --release --manifest-path ci/no-std-check/Cargo.toml -- -D warnings
 
-# The Python package: a fresh release wheel, installed with its dependencies, then pytest on
-# python/tests against the installed package. No tests collected (pytest's exit 5) fails too.
+# Every public item documented, every intra-doc link resolving, and the examples compiling
+# (the doctests above run them).
+step env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p mm-kinematics -p baornn-core
+
+# The Python package: the manylinux wheel and the sdist (scripts/build-dist.sh), the wheel
+# installed with its test extra into a fresh venv, then pytest on python/tests against it.
+# No tests collected (pytest's exit 5) fails too.
 step bash scripts/test-python.sh
 
 echo

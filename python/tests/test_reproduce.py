@@ -184,3 +184,53 @@ def test_cli_usage_and_bad_options(tmp_path):
     assert bad.returncode == 2 and "--seeds" in bad.stderr
     bad = run("reproduce", "--duration", "1", "--out", str(tmp_path))
     assert bad.returncode == 2 and "--duration" in bad.stderr
+
+
+# --- the same table from a cluster ---------------------------------------------------------
+
+# What may differ between two runs of the same table: the timings, and the command line and
+# executor recorded in its config.
+TIMING = {"wall_time", "wall_time_per_tick"}
+
+
+def _table(path):
+    data = json.loads(path.read_text())
+    strip = lambda rows: [{k: v for k, v in r.items() if k not in TIMING} for r in rows]
+    config = {k: v for k, v in data["config"].items() if k not in ("command", "executor")}
+    return config, strip(data["rows"]), strip(data["runs"])
+
+
+def _reproduce_on(executor, out):
+    return subprocess.run(
+        [sys.executable, "-m", "baornn", "reproduce", "--quick", "--no-figures", "--out",
+         str(out), "--executor", executor],
+        capture_output=True, text=True, timeout=600,
+    )
+
+
+def test_dask_cluster_gives_the_same_table(quick, tmp_path):
+    distributed = pytest.importorskip("distributed", reason="needs baornn[dask]")
+    local, _ = quick
+    # Two worker processes on the loopback: every run pickles its way to a worker and back.
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        address = cluster.scheduler_address.replace("tcp://", "dask://")
+        proc = _reproduce_on(address, tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert f"on {address}" in proc.stderr
+    data = json.loads((tmp_path / "table1.json").read_text())
+    assert data["config"]["executor"] == address
+    assert _table(tmp_path / "table1.json") == _table(local / "table1.json")
+
+
+def test_ray_gives_the_same_table(quick, tmp_path):
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        message = "Ray is not installed (pip install 'baornn[ray]'): skipping the Ray sweep"
+        print(message)
+        pytest.skip(message)
+    local, _ = quick
+    proc = _reproduce_on("ray", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert _table(tmp_path / "table1.json") == _table(local / "table1.json")

@@ -1,0 +1,126 @@
+"""`python -m baornn view ... --save X.rrd`: rerun's own reader loads the recording, which
+holds the tip trail and the reference with one time point per tick; and `baornn.viz` draws
+obstacles and target frames."""
+
+from __future__ import annotations
+
+import collections
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import baornn
+
+rr = pytest.importorskip("rerun", reason="needs baornn[viz] (rerun-sdk)")
+viz = pytest.importorskip("baornn.viz")
+from rerun.chunk import RrdReader  # noqa: E402
+
+
+def read(path):
+    """{entity: {"ticks": set, "time_ns": set, "static": bool, "columns": set}} from the
+    recording, through rerun's reader."""
+    reader = RrdReader(path)
+    (entry,) = reader.recordings()
+    assert entry.application_id == "baornn"
+    out = collections.defaultdict(lambda: {"ticks": set(), "time_ns": set(), "static": False,
+                                           "columns": set()})
+    for chunk in reader.stream():
+        e = out[chunk.entity_path]
+        batch = chunk.to_record_batch()
+        e["columns"].update(batch.schema.names)
+        if chunk.is_static:
+            e["static"] = True
+            continue
+        e["ticks"].update(batch.column("tick").to_pylist())
+        e["time_ns"].update(batch.column("time").cast("int64").to_pylist())
+    return out
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    path = tmp_path_factory.mktemp("viz") / "sub" / "circle.rrd"
+    proc = subprocess.run(
+        [sys.executable, "-m", "baornn", "view", "circle", "--solver", "baornn", "--duration",
+         "3", "--save", str(path)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "300 ticks" in proc.stdout
+    return path, read(path)
+
+
+def test_the_recording_loads_with_trail_and_reference_at_every_tick(recording):
+    _, entities = recording
+    run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"], duration=3.0,
+                       seed=0, preset="paper")
+    times = {round(t * 1e9) for t in run.t}
+    for name in ("/world/tip/trail", "/world/reference/trail", "/world/tip", "/world/target",
+                 "/world/robot/arm", "/world/robot/footprint", "/plots/objective",
+                 "/plots/error/x", "/plots/wheel_speed/left",
+                 "/plots/joint_velocity/iiwa_joint_4"):
+        assert name in entities, sorted(entities)
+        assert entities[name]["ticks"] == set(range(len(run))), name
+        assert len(entities[name]["time_ns"]) == len(run) == 300, name
+        # Within a nanosecond: rerun keeps durations in whole nanoseconds.
+        assert max(abs(a - b) for a, b in zip(sorted(entities[name]["time_ns"]),
+                                               sorted(times))) <= 1, name
+    assert entities["/world/reference/path"]["static"]
+    assert any("LineStrips3D" in c for c in entities["/world/tip/trail"]["columns"])
+
+
+def test_the_recording_holds_the_runs_numbers(recording):
+    path, _ = recording
+    run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"], duration=3.0,
+                       seed=0, preset="paper")
+    values = {}
+    for chunk in RrdReader(path).stream():
+        if chunk.entity_path in ("/plots/objective", "/world/tip") and not chunk.is_static:
+            batch = chunk.to_record_batch()
+            col = next(n for n in batch.schema.names if n.endswith(("scalars", "positions")))
+            ticks = batch.column("tick").to_pylist()
+            for k, v in zip(ticks, batch.column(col).to_pylist()):
+                values.setdefault(chunk.entity_path, {})[k] = v
+    g = [values["/plots/objective"][k][0] for k in range(len(run))]
+    np.testing.assert_array_equal(g, run.objective)
+    tip = np.array([values["/world/tip"][k][0] for k in range(len(run))])
+    # Positions are stored as float32.
+    np.testing.assert_allclose(tip, run.tip, atol=1e-6)
+
+
+def test_obstacles_and_target_frames(tmp_path):
+    run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["rectangle"], duration=0.5)
+
+    class Sphere:
+        center = (1.0, 0.5, 0.5)
+        radius = 0.1
+
+    obstacles = [Sphere(), {"center": [0, 1, 0.2], "size": [0.2, 0.2, 0.4]},
+                 {"start": [0, 0, 0], "end": [0.5, 0.5, 0.5], "radius": 0.05},
+                 {"points": [[0, 0, 0], [1, 1, 1]]}]
+    frames = [run.robot.forward_pose(s) for s in run.states]
+    path = viz.save(run, tmp_path / "obstacles.rrd", obstacles=obstacles, target_frames=frames)
+    entities = read(path)
+    for i, kind in enumerate(("Ellipsoids3D", "Boxes3D", "Capsules3D", "Points3D")):
+        e = entities[f"/world/obstacles/{i}"]
+        assert e["static"] and any(kind in c for c in e["columns"]), (i, e["columns"])
+    assert entities["/world/target/frame"]["ticks"] == set(range(len(run)))
+    with pytest.raises(ValueError, match=r"obstacles\[0\]"):
+        viz.log_run(run, viz.recording(), obstacles=[object()])
+    with pytest.raises(ValueError, match="target_frames"):
+        viz.log_run(run, viz.recording(), target_frames=frames[:-1])
+
+
+def test_view_refuses_bad_options(tmp_path):
+    run = lambda *a: subprocess.run([sys.executable, "-m", "baornn", "view", *a],
+                                    capture_output=True, text=True, timeout=120)
+    bad = run("circle")
+    assert bad.returncode == 2 and "--save" in bad.stderr
+    bad = run("circle", "--save", str(tmp_path / "x.png"))
+    assert bad.returncode == 2 and ".rrd" in bad.stderr
+    bad = run("spiral", "--save", str(tmp_path / "x.rrd"))
+    assert bad.returncode == 2 and "spiral" in bad.stderr
+    bad = run("circle", "--ts", "-1", "--save", str(tmp_path / "x.rrd"))
+    assert bad.returncode == 2 and "--ts" in bad.stderr
+    assert not list(tmp_path.iterdir())
