@@ -43,6 +43,11 @@ step env CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}/no-std-check" \
 # (the doctests above run them).
 step env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p mm-kinematics -p baornn-core
 
+# The two library crates as crates.io would get them: packaged (no path-only dependency, the
+# files in `include`) and built from the package. --allow-dirty: a developer's uncommitted
+# work is what gets checked.
+step cargo package -p mm-kinematics -p baornn-core --allow-dirty
+
 # The Python package: the manylinux wheel and the sdist (scripts/build-dist.sh), the wheel
 # installed with its test extra into a fresh venv, then pytest on python/tests against it.
 # No tests collected (pytest's exit 5) fails too.

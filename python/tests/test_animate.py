@@ -35,11 +35,13 @@ def test_animate_writes_a_gif_whose_frames_differ(tmp_path):
     first = shots[0].reshape(-1, 3)
     assert (first.mean(axis=1) < 230).mean() > 0.02
     assert len(np.unique(first @ np.array([65536, 256, 1]))) > 20
-    # Every frame differs from the one before (the robot moves, the trail grows, the title's
-    # time changes), and the last from the first by much more than the title.
+    # Every frame differs from the one before by more than the title's time (the robot
+    # moves, the trail grows), and the tip's red trail is drawn: none at the start, long at
+    # the end.
     changed = [int(np.any(a != b, axis=2).sum()) for a, b in zip(shots, shots[1:])]
-    assert min(changed) > 200, changed
-    assert np.any(shots[0] != shots[-1], axis=2).sum() > 5 * min(changed)
+    assert min(changed) > 500, changed
+    red = [int((np.abs(f - [214, 39, 40]).sum(axis=2) < 60).sum()) for f in shots]
+    assert red[0] < 50 and red[-1] > 200 and red[-1] > 4 * max(red[0], 1), red
     assert not list(out.parent.glob(".*partial*"))
 
 

@@ -225,7 +225,9 @@ def test_dask_cluster_gives_the_same_table(quick, tmp_path):
 
 def test_ray_gives_the_same_table(quick, tmp_path):
     try:
-        import ray  # noqa: F401
+        import ray
+
+        assert ray.__version__
     except ImportError:
         message = "Ray is not installed (pip install 'baornn[ray]'): skipping the Ray sweep"
         print(message)

@@ -258,6 +258,7 @@ impl PyTrajectory {
 
     /// Pickling: the kind and the exact fields (`params`), so that a trajectory sent to a
     /// worker process evaluates bit for bit as here.
+    #[allow(clippy::type_complexity)] // the (callable, args) pair pickle's protocol asks for
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (&'static str, Bound<'py, PyDict>))> {

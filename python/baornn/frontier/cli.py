@@ -12,7 +12,17 @@ from pathlib import Path
 import baornn
 from baornn import sweeps
 
-from .planning import DEFAULTS, QUICK, TRAJECTORIES, _check_settings, budgets, plan
+from .planning import (
+    DEFAULTS,
+    GOAL_G,
+    GOAL_US,
+    QUICK,
+    SETTLE,
+    TRAJECTORIES,
+    _check_settings,
+    budgets,
+    plan,
+)
 from .report import conclusions, markdown_table, summarise, write_outputs
 from .running import _log, run_points
 
