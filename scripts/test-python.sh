@@ -5,8 +5,9 @@
 # is tested is what users install, not the source tree.
 #
 # Nothing is installed into the system's Python (PEP 668): the build uses .venv-build and
-# the tests .venv-test (remade on every run; pip's cache keeps that quick), both under the
-# repository and ignored by git.
+# the tests .venv-test, both under the repository and ignored by git. A fresh clone (CI)
+# makes .venv-test anew; later runs keep it (installing rerun-sdk and Ray takes minutes)
+# and reinstall the wheel itself; BAORNN_FRESH_VENV=1 remakes it.
 #
 # Release, not debug: the reproduction test runs full PSO tracking loops. From a clean
 # target folder `maturin build --release` took 2 min 24 s on the 2-core machine with other
@@ -23,8 +24,14 @@ venv=${TEST_VENV:-$root/.venv-test}
 bash "$root/scripts/build-dist.sh"
 wheel=$(ls "$root"/dist/baornn-*.whl)
 
-rm -rf "$venv"
-"$python" -m venv "$venv"
+if [ -n "${BAORNN_FRESH_VENV:-}" ]; then
+    rm -rf "$venv"
+fi
+if [ ! -x "$venv/bin/python" ]; then
+    "$python" -m venv "$venv"
+fi
+# The wheel itself is always reinstalled; its dependencies and the test extra when missing.
+"$venv/bin/python" -m pip install --quiet --force-reinstall --no-deps "$wheel"
 "$venv/bin/python" -m pip install --quiet "${wheel}[test]"
 
 # From python/tests with importlib imports: the source package python/baornn is not on

@@ -5,9 +5,9 @@ ffmpeg is installed).
 
     python -m baornn animate circle --solver baornn --out out/circle.gif
 
-    >>> import baornn, baornn.animate                                   # doctest: +SKIP
-    >>> run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"])
-    >>> baornn.animate.save(run, "circle.gif", frames=80, fps=16)
+    import baornn, baornn.animate
+    run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"])
+    baornn.animate.save(run, "circle.gif", frames=80, fps=16)
 """
 
 from __future__ import annotations

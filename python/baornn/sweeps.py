@@ -320,14 +320,14 @@ class _Bar:
             return
         from tqdm.auto import tqdm
 
-        self._runs = runs
-        self._bar = tqdm(total=total_cost, desc=desc, unit="", file=sys.stderr,
-                         bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix} "
-                         "[{elapsed}<{remaining}]", postfix=f"0/{runs} runs")
+        self._runs, self._desc = runs, desc
+        # done/total in the description: tqdm's own counter counts the costs.
+        self._bar = tqdm(total=total_cost, desc=f"{desc} 0/{runs}", file=sys.stderr,
+                         bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}]")
 
     def update(self, cost, done):
         if self._bar is not None:
-            self._bar.set_postfix_str(f"{done}/{self._runs} runs", refresh=False)
+            self._bar.set_description_str(f"{self._desc} {done}/{self._runs}", refresh=False)
             self._bar.update(cost)
 
     def close(self):

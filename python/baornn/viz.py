@@ -7,9 +7,9 @@ speeds as plots. Needs the optional extra: `pip install 'baornn[viz]'` (rerun-sd
 
 From Python:
 
-    >>> import baornn, baornn.viz                                        # doctest: +SKIP
-    >>> run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"])
-    >>> baornn.viz.save(run, "circle.rrd")
+    import baornn, baornn.viz
+    run = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"])
+    baornn.viz.save(run, "circle.rrd")
 
 Entities (world frame, metres, z up): `world/robot/arm` (the arm as a line strip through
 its joint frames), `world/robot/footprint` (the cart outline on the ground and a post up to

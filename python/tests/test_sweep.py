@@ -211,3 +211,13 @@ def test_missing_extras_name_themselves(tmp_path):
     assert "pip install 'baornn[ray]'" in proc.stdout
     assert proc.returncode == 2 and "pip install 'baornn[viz]'" in proc.stderr
     assert not (tmp_path / "x.rrd").exists()
+
+
+def test_progress_bar_counts_runs(capsys):
+    baornn.sweep(range(3), fn=abs, progress=True, desc="demo")
+    err = capsys.readouterr().err
+    assert "demo 3/3" in err and "100%" in err
+    # Off when asked, and (None) when stderr is not a terminal, as under pytest.
+    baornn.sweep(range(3), fn=abs, progress=False)
+    baornn.sweep(range(3), fn=abs)
+    assert capsys.readouterr().err == ""

@@ -186,9 +186,10 @@ def test_iterations_and_params(robot, paths):
     assert baornn.SOLVERS == ["baornn", "pso", "dls"]
 
 
-def test_track_releases_the_gil(robot, paths):
+def test_runs_on_two_threads_equal_the_sequential_runs(robot, paths):
     # Two PSO runs on two threads: both finish and equal the sequential runs (the loop holds
-    # no Python state, so threads cannot interleave into it).
+    # no Python state, so threads cannot interleave into it). That the GIL is released is
+    # test_gil.py's to show: this test would pass with the GIL held.
     import threading
 
     out = {}
