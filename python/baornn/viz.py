@@ -24,6 +24,8 @@ finite differences of the states) and `wheel_speed/left|right` (rad/s). Timeline
 
 from __future__ import annotations
 
+import os
+import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Sequence
@@ -263,12 +265,22 @@ def main(argv=None) -> int:
         _rerun()
     except ImportError as e:
         parser.exit(2, f"{parser.prog}: error: {e}\n")
+    if args.spawn and sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        # The viewer is a desktop window: without a display it exits at once and the stream
+        # would wait 10 s for it before failing.
+        parser.error("--spawn: no display here (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+                     "write the recording with --save FILE.rrd and open it where there is "
+                     "one (rerun FILE.rrd)")
     run = make_run(parser, args)
     if args.save is not None:
         save(run, args.save)
         print(f"wrote {args.save}: {len(run)} ticks of {run.solver} on the {args.path} "
               f"(open it with: rerun {args.save})")
     if args.spawn:
-        spawn(run)
+        try:
+            spawn(run)
+        except RuntimeError as e:
+            parser.exit(1, f"{parser.prog}: error: the rerun viewer did not take the run: {e}\n")
         print(f"streamed {len(run)} ticks to the rerun viewer")
     return 0

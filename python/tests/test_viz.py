@@ -5,8 +5,10 @@ obstacles and target frames."""
 from __future__ import annotations
 
 import collections
+import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -124,3 +126,12 @@ def test_view_refuses_bad_options(tmp_path):
     bad = run("circle", "--ts", "-1", "--save", str(tmp_path / "x.rrd"))
     assert bad.returncode == 2 and "--ts" in bad.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_spawn_without_a_display_says_so(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    start = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "baornn", "view", "circle", "--spawn"],
+                          capture_output=True, text=True, timeout=120, env=env, cwd=tmp_path)
+    assert proc.returncode == 2 and "no display" in proc.stderr and "--save" in proc.stderr
+    assert time.perf_counter() - start < 60
