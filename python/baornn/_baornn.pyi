@@ -4,13 +4,39 @@ crates/baornn-py/src)."""
 from __future__ import annotations
 
 import os
-from typing import Literal, Sequence, Union, overload
+from typing import Literal, Sequence, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
 
-FloatArray = npt.NDArray[np.float64]
-ArrayLike = Union[npt.ArrayLike, Sequence[float]]
+_FloatArray = npt.NDArray[np.float64]
+_ArrayLike = Union[npt.ArrayLike, Sequence[float]]
+
+__all__ = [
+    "CAPACITY",
+    "SOLVERS",
+    "STATE_TOLERANCE",
+    "SWARM_CAPACITY",
+    "Box",
+    "Capsule",
+    "Controller",
+    "DiffDriveCart",
+    "FixedBase",
+    "HalfSpace",
+    "MecanumWheels",
+    "MobileManipulator",
+    "OmniBase",
+    "Run",
+    "Sphere",
+    "StepResult",
+    "Trajectory",
+    "UrdfError",
+    "clearance",
+    "iiwa14",
+    "iiwa14_collision_shapes",
+    "paper_trajectories",
+    "track",
+]
 
 CAPACITY: int
 """Most movable joints a robot may have (16)."""
@@ -25,22 +51,23 @@ class UrdfError(ValueError):
     """A robot description (URDF) that cannot be read: the message names the file, joint or
     element."""
 
+@final
 class DiffDriveCart:
     """A differential-drive cart (eq. 7 of the paper): wheel radius `r` (m), half wheel
     separation `R` (m), arm mount height `L` (m), offset `d` of the reference point ahead of
     the axle (m), wheel-speed limit `phi_max` (rad/s), arm base offset `mount` (m, cart frame)
     and yaw `mount_yaw` (rad)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         r: float = 0.1,
         R: float = 0.25,
         L: float = 0.4,
         d: float = 0.0,
         phi_max: float = 10.0,
-        mount: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        mount: tuple[float, float, float] = ...,  # (0.0, 0.0, 0.0); pyo3 shows it as ...
         mount_yaw: float = 0.0,
-    ) -> None: ...
+    ) -> DiffDriveCart: ...
     @property
     def r(self) -> float: ...
     @property
@@ -59,32 +86,34 @@ class DiffDriveCart:
     def max_speed(self) -> float:
         """Top forward speed r·phi_max, m/s."""
     def wheel_speeds_between(
-        self, start: ArrayLike, end: ArrayLike, dt: float
+        self, start: _ArrayLike, end: _ArrayLike, dt: float
     ) -> tuple[float, float]:
         """Wheel speeds (left, right), rad/s, carrying pose (x, y, psi) `start` to `end` in
         `dt` s."""
-    def step_residual(self, start: ArrayLike, end: ArrayLike) -> float:
+    def step_residual(self, start: _ArrayLike, end: _ArrayLike) -> float:
         """Side-slip of a step, m: zero when the wheels can drive it (discrete eq. 8)."""
-    def nonholonomic_residual(self, psi: float, velocity: ArrayLike) -> float:
+    def nonholonomic_residual(self, psi: float, velocity: _ArrayLike) -> float:
         """h = ẋ sin ψ − ẏ cos ψ + d ψ̇ (eq. 8)."""
     def velocity(self, psi: float, wheels: tuple[float, float]) -> tuple[float, float, float]:
         """(ẋ, ẏ, ψ̇) of the reference point for wheel speeds (left, right) (eq. 7)."""
     def integrate(
-        self, pose: ArrayLike, wheels: tuple[float, float], dt: float
+        self, pose: _ArrayLike, wheels: tuple[float, float], dt: float
     ) -> tuple[float, float, float]:
         """Pose after `dt` s with the wheel speeds held (exact arc)."""
 
+@final
 class FixedBase:
     """A fixed base: the state's (x, y, psi) places the arm and never changes."""
 
-    def __init__(self) -> None: ...
+    def __new__(cls) -> FixedBase: ...
 
+@final
 class MecanumWheels:
     """Mecanum wheels at (±half_length, ±half_width) with a wheel-speed limit."""
 
-    def __init__(
-        self, wheel_radius: float, half_length: float, half_width: float, max_wheel_speed: float
-    ) -> None: ...
+    def __new__(
+        cls, wheel_radius: float, half_length: float, half_width: float, max_wheel_speed: float
+    ) -> MecanumWheels: ...
     @property
     def wheel_radius(self) -> float: ...
     @property
@@ -94,24 +123,26 @@ class MecanumWheels:
     @property
     def max_wheel_speed(self) -> float: ...
 
+@final
 class OmniBase:
     """An omnidirectional base: body-velocity limits (m/s, m/s, rad/s) and optional mecanum
     wheel limits; a tick commands the body velocity (vx, vy, omega)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         max_vx: float = 1.0,
         max_vy: float = 1.0,
         max_omega: float = 1.0,
         mecanum: MecanumWheels | None = None,
-    ) -> None: ...
+    ) -> OmniBase: ...
     @property
     def max_velocity(self) -> tuple[float, float, float]: ...
     @property
     def mecanum(self) -> MecanumWheels | None: ...
 
-Base = Union[DiffDriveCart, FixedBase, OmniBase]
+_Base = Union[DiffDriveCart, FixedBase, OmniBase]
 
+@final
 class MobileManipulator:
     """A serial arm on a base (cart, fixed or omnidirectional); state Θ = [x, y, psi, q1..qm]."""
 
@@ -120,7 +151,7 @@ class MobileManipulator:
         path_or_xml: Union[str, os.PathLike[str]],
         tip_link: str,
         base_link: str | None = None,
-        base: Literal["auto", "fixed", "diff_drive", "omni"] | Base | None = None,
+        base: Literal["auto", "fixed", "diff_drive", "omni"] | _Base | None = None,
         *,
         wheel_radius: float | None = None,
         half_track: float | None = None,
@@ -133,9 +164,9 @@ class MobileManipulator:
         for; keyword values replace the file's. Raises UrdfError."""
     @property
     def frame_names(self) -> list[str]: ...
-    def frame(self, name: str, state: ArrayLike) -> FloatArray:
+    def frame(self, name: str, state: _ArrayLike) -> _FloatArray:
         """World pose (4×4) of a frame by name."""
-    def with_tool(self, tool: ArrayLike) -> MobileManipulator:
+    def with_tool(self, tool: _ArrayLike) -> MobileManipulator:
         """The same robot with a fixed 4×4 tool transform after the tip."""
     @property
     def dof(self) -> int: ...
@@ -146,41 +177,41 @@ class MobileManipulator:
     @property
     def joint_kinds(self) -> list[str]: ...
     @property
-    def lower(self) -> FloatArray: ...
+    def lower(self) -> _FloatArray: ...
     @property
-    def upper(self) -> FloatArray: ...
+    def upper(self) -> _FloatArray: ...
     @property
-    def max_velocity(self) -> FloatArray: ...
+    def max_velocity(self) -> _FloatArray: ...
     @property
     def cart(self) -> DiffDriveCart | None: ...
     @property
-    def base(self) -> Base: ...
+    def base(self) -> _Base: ...
     @property
     def base_kind(self) -> Literal["diff_drive", "fixed", "omni"]: ...
     @property
-    def mount(self) -> FloatArray:
+    def mount(self) -> _FloatArray:
         """4×4 transform from the base frame to the arm's base."""
-    def forward(self, state: ArrayLike) -> FloatArray:
+    def forward(self, state: _ArrayLike) -> _FloatArray:
         """World tip position (3,) of a state (m + 3,)."""
-    def forward_pose(self, state: ArrayLike) -> FloatArray:
+    def forward_pose(self, state: _ArrayLike) -> _FloatArray:
         """World tip pose, 4×4."""
-    def arm_forward(self, q: ArrayLike) -> FloatArray:
+    def arm_forward(self, q: _ArrayLike) -> _FloatArray:
         """Tip position (3,) in the arm's base frame for joints q (m,)."""
-    def arm_pose(self, q: ArrayLike) -> FloatArray:
+    def arm_pose(self, q: _ArrayLike) -> _FloatArray:
         """Tip pose in the arm's base frame, 4×4."""
-    def frame_positions(self, state: ArrayLike) -> FloatArray:
+    def frame_positions(self, state: _ArrayLike) -> _FloatArray:
         """World positions (m + 2, 3) of the arm base, each joint frame and the tip."""
-    def arm_base(self, state: ArrayLike) -> FloatArray:
+    def arm_base(self, state: _ArrayLike) -> _FloatArray:
         """World position (3,) of the arm base."""
-    def home(self) -> FloatArray:
+    def home(self) -> _FloatArray:
         """The initial state (m + 3,)."""
-    def within_limits(self, state: ArrayLike, tol: float = 1e-12) -> bool: ...
+    def within_limits(self, state: _ArrayLike, tol: float = 1e-12) -> bool: ...
     @overload
     def clearance(
         self,
-        state: ArrayLike,
-        obstacles: Sequence[Obstacle],
-        robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+        state: _ArrayLike,
+        obstacles: Sequence[_Obstacle],
+        robot_shapes: Sequence[tuple[_Link, Sphere | Capsule]] | None = None,
         self_pairs: Sequence[tuple[int, int]] | None = None,
         return_pair: Literal[False] = False,
     ) -> float:
@@ -188,35 +219,37 @@ class MobileManipulator:
     @overload
     def clearance(
         self,
-        state: ArrayLike,
-        obstacles: Sequence[Obstacle],
-        robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+        state: _ArrayLike,
+        obstacles: Sequence[_Obstacle],
+        robot_shapes: Sequence[tuple[_Link, Sphere | Capsule]] | None = None,
         self_pairs: Sequence[tuple[int, int]] | None = None,
         *,
         return_pair: Literal[True],
-    ) -> tuple[float, ClearancePair | None]: ...
-    def _timed_forward(self, state: ArrayLike, n: int) -> float: ...
+    ) -> tuple[float, _ClearancePair | None]: ...
+    def _timed_forward(self, state: _ArrayLike, n: int) -> float: ...
 
 def iiwa14(
-    cart: DiffDriveCart | None = None, base: Base | None = None, mount: ArrayLike | None = None
+    cart: DiffDriveCart | None = None, base: _Base | None = None, mount: _ArrayLike | None = None
 ) -> MobileManipulator:
     """The KUKA LBR iiwa 14 R820 on `cart` (default cart if None) or on `base` at `mount`."""
 
-Vec3 = Union[ArrayLike, tuple[float, float, float]]
+_Vec3 = Union[_ArrayLike, tuple[float, float, float]]
 
+@final
 class Sphere:
     """A ball of `radius` (m, >= 0) around `center`. Frozen; compares with ==, pickles."""
 
-    def __init__(self, center: Vec3, radius: float) -> None: ...
+    def __new__(cls, center: _Vec3, radius: float) -> Sphere: ...
     @property
     def center(self) -> tuple[float, float, float]: ...
     @property
     def radius(self) -> float: ...
 
+@final
 class Capsule:
     """The points within `radius` (m, >= 0) of the segment `a`–`b` (a == b: a sphere)."""
 
-    def __init__(self, a: Vec3, b: Vec3, radius: float) -> None: ...
+    def __new__(cls, a: _Vec3, b: _Vec3, radius: float) -> Capsule: ...
     @property
     def a(self) -> tuple[float, float, float]: ...
     @property
@@ -224,13 +257,14 @@ class Capsule:
     @property
     def radius(self) -> float: ...
 
+@final
 class Box:
     """A solid box: `center`, `half_extents` (each > 0) along its axes, `rotation` (3, 3)
     whose columns are the axes in the world (orthonormal within 1e-6; None: axis-aligned)."""
 
-    def __init__(
-        self, center: Vec3, half_extents: Vec3, rotation: ArrayLike | None = None
-    ) -> None: ...
+    def __new__(
+        cls, center: _Vec3, half_extents: _Vec3, rotation: _ArrayLike | None = None
+    ) -> Box: ...
     @property
     def center(self) -> tuple[float, float, float]: ...
     @property
@@ -240,26 +274,27 @@ class Box:
         self,
     ) -> tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]: ...
 
+@final
 class HalfSpace:
     """The solid side of a plane; the free side is normal · x >= offset (`normal` unit
     length within 1e-9). A floor at z = 0: HalfSpace((0, 0, 1), 0)."""
 
-    def __init__(self, normal: Vec3, offset: float) -> None: ...
+    def __new__(cls, normal: _Vec3, offset: float) -> HalfSpace: ...
     @property
     def normal(self) -> tuple[float, float, float]: ...
     @property
     def offset(self) -> float: ...
 
-Obstacle = Union[Sphere, Capsule, Box, HalfSpace]
-Link = Union[int, Literal["cart", "tip"]]
-ClearancePair = Union[tuple[Literal["obstacle"], int, int], tuple[Literal["self"], int, int]]
+_Obstacle = Union[Sphere, Capsule, Box, HalfSpace]
+_Link = Union[int, Literal["cart", "tip"]]
+_ClearancePair = Union[tuple[Literal["obstacle"], int, int], tuple[Literal["self"], int, int]]
 
 @overload
 def clearance(
     robot: MobileManipulator,
-    state: ArrayLike,
-    obstacles: Sequence[Obstacle],
-    robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+    state: _ArrayLike,
+    obstacles: Sequence[_Obstacle],
+    robot_shapes: Sequence[tuple[_Link, Sphere | Capsule]] | None = None,
     self_pairs: Sequence[tuple[int, int]] | None = None,
     return_pair: Literal[False] = False,
 ) -> float:
@@ -273,46 +308,47 @@ def clearance(
 @overload
 def clearance(
     robot: MobileManipulator,
-    state: ArrayLike,
-    obstacles: Sequence[Obstacle],
-    robot_shapes: Sequence[tuple[Link, Sphere | Capsule]] | None = None,
+    state: _ArrayLike,
+    obstacles: Sequence[_Obstacle],
+    robot_shapes: Sequence[tuple[_Link, Sphere | Capsule]] | None = None,
     self_pairs: Sequence[tuple[int, int]] | None = None,
     *,
     return_pair: Literal[True],
-) -> tuple[float, ClearancePair | None]: ...
+) -> tuple[float, _ClearancePair | None]: ...
 def iiwa14_collision_shapes() -> list[tuple[int, Capsule]]:
     """The built-in iiwa14 collision model as (link, Capsule) pairs in link coordinates."""
 
+@final
 class Trajectory:
     """A reference path x_r(t), world frame, metres."""
 
     @staticmethod
     def circle(
-        center: ArrayLike,
+        center: _ArrayLike,
         radius: float,
         period: float,
-        a: ArrayLike | None = None,
-        b: ArrayLike | None = None,
+        a: _ArrayLike | None = None,
+        b: _ArrayLike | None = None,
     ) -> Trajectory: ...
     @staticmethod
     def rectangle(
-        corners: ArrayLike, times: ArrayLike, period: float | None = None
+        corners: _ArrayLike, times: _ArrayLike, period: float | None = None
     ) -> Trajectory: ...
     @staticmethod
     def rhodonea(
-        center: ArrayLike,
+        center: _ArrayLike,
         sigma: float,
         period: float | None = None,
         k: float = 2.0,
-        a: ArrayLike | None = None,
-        b: ArrayLike | None = None,
+        a: _ArrayLike | None = None,
+        b: _ArrayLike | None = None,
     ) -> Trajectory: ...
     @staticmethod
-    def from_samples(t: ArrayLike, xyz: ArrayLike) -> Trajectory: ...
+    def from_samples(t: _ArrayLike, xyz: _ArrayLike) -> Trajectory: ...
     @overload
-    def __call__(self, t: float) -> FloatArray: ...
+    def __call__(self, t: float) -> _FloatArray: ...
     @overload
-    def __call__(self, t: ArrayLike) -> FloatArray: ...
+    def __call__(self, t: _ArrayLike) -> _FloatArray: ...
     @property
     def kind(self) -> Literal["circle", "rectangle", "rhodonea", "samples"]: ...
     @property
@@ -323,13 +359,14 @@ class Trajectory:
 def paper_trajectories() -> dict[str, Trajectory]:
     """{"circle", "rectangle", "rhodonea"}: the paper experiment's paths."""
 
+@final
 class StepResult:
     """The outcome of one Controller.step."""
 
     @property
-    def state(self) -> FloatArray: ...
+    def state(self) -> _FloatArray: ...
     @property
-    def tip(self) -> FloatArray: ...
+    def tip(self) -> _FloatArray: ...
     @property
     def objective(self) -> float: ...
     @property
@@ -337,30 +374,31 @@ class StepResult:
     @property
     def iterations(self) -> int: ...
     @property
-    def wheel_speeds(self) -> FloatArray: ...
+    def wheel_speeds(self) -> _FloatArray: ...
     @property
-    def base_command(self) -> FloatArray: ...
+    def base_command(self) -> _FloatArray: ...
 
+@final
 class Controller:
     """A tracking controller (see the class docstring at run time for every parameter)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: MobileManipulator,
         solver: str = "baornn",
         ts: float = 0.01,
         seed: int | None = None,
         iterations: int | None = None,
         preset: str | None = None,
-        state: ArrayLike | None = None,
+        state: _ArrayLike | None = None,
         **params: object,
-    ) -> None: ...
-    def step(self, target: ArrayLike) -> StepResult: ...
-    def reset(self, state: ArrayLike | None = None) -> None: ...
+    ) -> Controller: ...
+    def step(self, target: _ArrayLike) -> StepResult: ...
+    def reset(self, state: _ArrayLike | None = None) -> None: ...
     @property
-    def state(self) -> FloatArray: ...
+    def state(self) -> _FloatArray: ...
     @property
-    def tip(self) -> FloatArray: ...
+    def tip(self) -> _FloatArray: ...
     @property
     def ticks(self) -> int: ...
     @property
@@ -373,29 +411,30 @@ class Controller:
     def seed(self) -> int: ...
     @property
     def params(self) -> dict[str, object]: ...
-    def _timed_steps(self, target: ArrayLike, n: int) -> float: ...
+    def _timed_steps(self, target: _ArrayLike, n: int) -> float: ...
 
+@final
 class Run:
     """A whole tracking run (tick k at t = (k + 1)·ts)."""
 
     @property
-    def t(self) -> FloatArray: ...
+    def t(self) -> _FloatArray: ...
     @property
-    def states(self) -> FloatArray: ...
+    def states(self) -> _FloatArray: ...
     @property
-    def initial_state(self) -> FloatArray: ...
+    def initial_state(self) -> _FloatArray: ...
     @property
-    def tip(self) -> FloatArray: ...
+    def tip(self) -> _FloatArray: ...
     @property
-    def reference(self) -> FloatArray: ...
+    def reference(self) -> _FloatArray: ...
     @property
-    def error(self) -> FloatArray: ...
+    def error(self) -> _FloatArray: ...
     @property
-    def objective(self) -> FloatArray: ...
+    def objective(self) -> _FloatArray: ...
     @property
-    def wheel_speeds(self) -> FloatArray: ...
+    def wheel_speeds(self) -> _FloatArray: ...
     @property
-    def base_command(self) -> FloatArray: ...
+    def base_command(self) -> _FloatArray: ...
     @property
     def evaluations(self) -> npt.NDArray[np.int64]: ...
     @property
@@ -425,7 +464,7 @@ def track(
     seed: int | None = None,
     iterations: int | None = None,
     preset: str | None = None,
-    state: ArrayLike | None = None,
+    state: _ArrayLike | None = None,
     **params: object,
 ) -> Run:
     """A whole run in Rust with the GIL released; equals a loop of Controller.step."""

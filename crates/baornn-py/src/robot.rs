@@ -10,7 +10,7 @@ use mm_kinematics::{
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
+use pyo3::types::{PyString, PyTuple};
 
 use crate::args::{array1, array2, finite, read_vector, type_error, value_error};
 use crate::base::{base_object, read_base, read_transform};
@@ -213,6 +213,30 @@ impl PyDiffDriveCart {
             .map(|o| o.get().inner == self.inner)
             .unwrap_or(false)
     }
+
+    /// Pickling: the constructor and its arguments (the constructor stores them as given, so
+    /// the copy is equal).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (
+        Bound<'py, pyo3::types::PyType>,
+        (f64, f64, f64, f64, f64, (f64, f64, f64), f64),
+    ) {
+        let c = slf.get();
+        (
+            slf.get_type(),
+            (
+                c.r(),
+                c.R(),
+                c.L(),
+                c.d(),
+                c.phi_max(),
+                c.mount(),
+                c.mount_yaw(),
+            ),
+        )
+    }
 }
 
 fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<CartPose> {
@@ -236,6 +260,28 @@ pub struct PyMobileManipulator {
     /// Frames that `frame(name, state)` finds: name, chain frame (0: the base frame; k: the
     /// frame after the k-th movable joint) and the fixed offset from it.
     pub(crate) frames: Vec<(String, usize, RigidTransform)>,
+    /// What the robot was built from, so that it pickles (to a Dask or Ray worker).
+    pub(crate) source: RobotSource,
+    /// The tool offset given to `with_tool`, if any.
+    pub(crate) tool: Option<RigidTransform>,
+}
+
+/// The description a robot was built from: what `__reduce__` hands to the unpickler.
+#[derive(Clone)]
+pub(crate) enum RobotSource {
+    /// `iiwa14(base=..., mount=...)`.
+    Iiwa14 { base: Base, mount: RigidTransform },
+    /// `from_urdf` on the URDF text itself, so that a worker without the file rebuilds the
+    /// same robot.
+    Urdf {
+        xml: String,
+        tip_link: String,
+        base_link: Option<String>,
+        options: BaseOptions,
+        replace: Option<Base>,
+    },
+    /// A URDF file that could not be read back after loading; pickling says so.
+    Unreadable(String),
 }
 
 impl PyMobileManipulator {
@@ -276,6 +322,7 @@ impl PyMobileManipulator {
         chain: SerialChain<CAPACITY>,
         joint_names: Vec<String>,
         frames: Vec<(String, usize, RigidTransform)>,
+        source: RobotSource,
     ) -> PyResult<Self> {
         let inner =
             MobileManipulator::with_base(base, mount, chain).map_err(|e| value_error("base", e))?;
@@ -283,6 +330,8 @@ impl PyMobileManipulator {
             inner,
             joint_names,
             frames,
+            source,
+            tool: None,
         })
     }
 
@@ -336,6 +385,15 @@ fn iiwa14_frames(
     frames
 }
 
+fn base_kind_name(kind: BaseKind) -> &'static str {
+    match kind {
+        BaseKind::Auto => "auto",
+        BaseKind::Fixed => "fixed",
+        BaseKind::DiffDrive => "diff_drive",
+        BaseKind::Omni => "omni",
+    }
+}
+
 /// What `from_urdf` asks of the file's base: its kind and the values that replace the file's.
 struct UrdfBaseArgs {
     options: BaseOptions,
@@ -369,10 +427,27 @@ fn load_urdf(
         .iter()
         .map(|l| (l.name.clone(), l.frame, l.offset))
         .collect();
+    let source = match source {
+        UrdfSource::Xml(xml) => Ok(xml.clone()),
+        UrdfSource::File(path) => std::fs::read_to_string(path)
+            .map_err(|e| format!("{} could not be read back: {e}", path.display())),
+    };
+    let source = match source {
+        Ok(xml) => RobotSource::Urdf {
+            xml,
+            tip_link: tip.to_owned(),
+            base_link: base_link.map(str::to_owned),
+            options: args.options,
+            replace: args.replace,
+        },
+        Err(why) => RobotSource::Unreadable(why),
+    };
     Ok(PyMobileManipulator {
         inner,
         joint_names: parsed.joint_names,
         frames,
+        source,
+        tool: None,
     })
 }
 
@@ -515,6 +590,8 @@ impl PyMobileManipulator {
             inner,
             joint_names: self.joint_names.clone(),
             frames,
+            source: self.source.clone(),
+            tool: Some(self.tool.map_or(tool, |t| t.compose(&tool))),
         })
     }
 
@@ -713,6 +790,73 @@ impl PyMobileManipulator {
         Ok(start.elapsed().as_secs_f64())
     }
 
+    /// Pickling: the built-in iiwa14 as `iiwa14(base=..., mount=...)`, a URDF robot as
+    /// `from_urdf` on its URDF text (the file is not needed where it is unpickled), then the
+    /// tool offset (see `baornn._pickle.rebuild_robot`).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let me = slf.get();
+        let rebuild = py.import("baornn._pickle")?.getattr("rebuild_robot")?;
+        let matrix = |t: &RigidTransform| -> Vec<Vec<f64>> {
+            let (r, p) = (&t.rotation, &t.translation);
+            let mut rows: Vec<Vec<f64>> = (0..3)
+                .map(|i| vec![r[(i, 0)], r[(i, 1)], r[(i, 2)], p[i]])
+                .collect();
+            rows.push(vec![0.0, 0.0, 0.0, 1.0]);
+            rows
+        };
+        let tool = me.tool.as_ref().map(matrix);
+        let args = match &me.source {
+            RobotSource::Iiwa14 { base, mount } => {
+                ("iiwa14", base_object(py, base)?, matrix(mount), tool).into_pyobject(py)?
+            }
+            RobotSource::Urdf {
+                xml,
+                tip_link,
+                base_link,
+                options,
+                replace,
+            } => {
+                let base: Py<PyAny> = match replace {
+                    Some(b) => base_object(py, b)?,
+                    None => base_kind_name(options.kind)
+                        .into_pyobject(py)?
+                        .into_any()
+                        .unbind(),
+                };
+                let overrides = pyo3::types::PyDict::new(py);
+                overrides.set_item("wheel_radius", options.wheel_radius)?;
+                overrides.set_item("half_track", options.half_track)?;
+                overrides.set_item("offset", options.offset)?;
+                overrides.set_item("max_wheel_speed", options.max_wheel_speed)?;
+                overrides.set_item(
+                    "max_body_velocity",
+                    options.max_body_velocity.map(|[a, b, c]| (a, b, c)),
+                )?;
+                (
+                    "urdf",
+                    (
+                        xml.as_str(),
+                        tip_link.as_str(),
+                        base_link.as_deref(),
+                        base,
+                        overrides,
+                    ),
+                    tool,
+                )
+                    .into_pyobject(py)?
+            }
+            RobotSource::Unreadable(why) => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "this MobileManipulator cannot be pickled: its URDF {why}"
+                )))
+            }
+        };
+        Ok((rebuild, PyTuple::new(py, [args])?))
+    }
+
     fn __repr__(&self) -> String {
         let base = Python::attach(|py| {
             self.base(py)
@@ -781,6 +925,7 @@ pub fn iiwa14(
     let (base, mount) = base_and_mount(cart, base, mount)?;
     let chain = mm_kinematics::iiwa14_chain::<CAPACITY>();
     let frames = iiwa14_frames(&chain, &mount);
+    let source = RobotSource::Iiwa14 { base, mount };
     PyMobileManipulator::from_chain(
         base,
         mount,
@@ -790,5 +935,6 @@ pub fn iiwa14(
             .map(|s| (*s).to_owned())
             .collect(),
         frames,
+        source,
     )
 }
