@@ -198,6 +198,14 @@ impl<const N: usize> SerialChain<N> {
         })
     }
 
+    /// The z-axis form that [`crate::batch`] mirrors lane by lane: the link transforms, the
+    /// prismatic flags and the tip translation of the `dof` joints.
+    #[inline(always)]
+    pub(crate) fn z_form(&self) -> (&[RigidTransform], &[bool], &Vector3<f64>) {
+        let n = self.dof;
+        (&self.links[..n], &self.prismatic[..n], &self.tip_z.translation)
+    }
+
     /// Prepends a fixed transform to the chain's base (used to mount the arm on a cart).
     pub(crate) fn prepend(&mut self, base: &RigidTransform) {
         self.links[0] = base.compose(&self.links[0]);

@@ -20,6 +20,7 @@
 //! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod batch;
 pub mod cart;
 pub mod chain;
 pub mod error;
@@ -30,6 +31,7 @@ pub mod robot;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 
+pub use batch::{BatchError, Width};
 pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, WheelSpeeds};
 pub use chain::{ChainBuilder, SerialChain};
 pub use error::{Field, ModelError};

@@ -83,7 +83,7 @@ pub fn sin_cos_prefix<const N: usize>(x: &[f64; N], len: usize) -> ([f64; N], [f
 }
 
 #[inline(always)]
-fn sin_cos_stages<const N: usize>(x: &[f64; N], len: usize) -> ([f64; N], [f64; N]) {
+pub(crate) fn sin_cos_stages<const N: usize>(x: &[f64; N], len: usize) -> ([f64; N], [f64; N]) {
     let mut shifted = [0.0; N];
     let mut r = [0.0; N];
     let mut all_in_range = true;

@@ -90,6 +90,12 @@ impl<const N: usize> MobileManipulator<N> {
         &self.arm
     }
 
+    /// The arm with the mount folded in (what [`crate::batch`] evaluates).
+    #[inline(always)]
+    pub(crate) fn mounted(&self) -> &SerialChain<N> {
+        &self.mounted
+    }
+
     /// Number of arm joints `m` (the state has `m + 3` entries).
     #[inline]
     pub fn dof(&self) -> usize {

@@ -1,0 +1,183 @@
+//! The batched kinematics against the single-state path, bit for bit, at every width this
+//! processor offers. Unit tests (not integration tests) so that the generic kernels are
+//! compiled at the crate's optimisation level and run at the speed they ship with.
+
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use super::{BatchError, Width};
+use crate::cart::{CartMount, CartPose, DiffDriveCart};
+use crate::chain::{ChainBuilder, SerialChain};
+use crate::iiwa14::iiwa14;
+use crate::joint::{Joint, JointKind};
+use crate::math::RigidTransform;
+use crate::robot::{MobileManipulator, RobotState};
+
+const CAP: usize = 8;
+
+fn widths() -> impl Iterator<Item = Width> {
+    Width::ALL.into_iter().filter(|w| w.is_available())
+}
+
+fn angle(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    // Mostly joint-range angles, sometimes large ones and, rarely, beyond the fast range
+    // reduction (|x| ≥ 1e5), where the per-lane libm fallback must take over.
+    match rng.random_range(0..20u32) {
+        0 => rng.random_range(-2.0e5..2.0e5),
+        1 => rng.random_range(-100.0..100.0),
+        _ => rng.random_range(-3.2..3.2),
+    }
+}
+
+fn random_chain(rng: &mut Xoshiro256PlusPlus, dof: usize) -> SerialChain<CAP> {
+    let mut b = ChainBuilder::<CAP>::new();
+    let frames: [[f64; 3]; 9] =
+        core::array::from_fn(|_| [0; 3].map(|_| rng.random_range(-3.2..3.2)));
+    for (i, frame) in frames.iter().enumerate().take(dof) {
+        if rng.random_range(0..4u32) == 0 {
+            let xyz = [0; 3].map(|_| rng.random_range(-0.3..0.3));
+            b.fixed(RigidTransform::from_xyz_rpy(xyz, frames[7 - i]));
+        }
+        let kind = match rng.random_range(0..5u32) {
+            0 => JointKind::Prismatic,
+            1 => JointKind::Continuous,
+            _ => JointKind::Revolute,
+        };
+        let xyz = [0; 3].map(|_| rng.random_range(-0.5..0.5));
+        let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let axis = if axis.norm() < 0.1 { Vector3::z() } else { axis };
+        let joint = Joint::new(
+            kind,
+            RigidTransform::from_xyz_rpy(xyz, *frame),
+            axis,
+            -3.0,
+            3.0,
+            1.0,
+        )
+        .unwrap();
+        b.joint(joint);
+    }
+    let tip_xyz = [0; 3].map(|_| rng.random_range(-0.2..0.2));
+    b.fixed(RigidTransform::from_xyz_rpy(tip_xyz, frames[8]));
+    b.build().unwrap()
+}
+
+fn random_robot(rng: &mut Xoshiro256PlusPlus, dof: usize) -> MobileManipulator<CAP> {
+    let chain = random_chain(rng, dof);
+    let mount = CartMount {
+        xyz: [0; 3].map(|_| rng.random_range(-0.3..0.3)),
+        yaw: rng.random_range(-3.2..3.2),
+    };
+    let cart = DiffDriveCart::default().with_mount(mount).unwrap();
+    MobileManipulator::new(cart, chain).unwrap()
+}
+
+fn random_state(rng: &mut Xoshiro256PlusPlus, dof: usize) -> RobotState<CAP> {
+    let mut s = RobotState::default();
+    s.cart = CartPose {
+        x: rng.random_range(-50.0..50.0),
+        y: rng.random_range(-50.0..50.0),
+        psi: angle(rng),
+    };
+    for q in &mut s.q[..dof] {
+        *q = angle(rng);
+    }
+    s
+}
+
+fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+#[test]
+fn the_baseline_is_always_there_and_detect_picks_an_available_width() {
+    assert!(Width::Baseline.is_available());
+    assert!(Width::detect().is_available());
+    for w in Width::ALL {
+        if w.lanes() > Width::detect().lanes() {
+            assert!(!w.is_available() || w == Width::detect());
+        }
+    }
+}
+
+/// 10^4 random batches: robots of 1..=8 joints (revolute, continuous, prismatic, fixed
+/// frames, mounted off-centre and yawed), lengths 1..=41 (mostly not a multiple of 2, 4 or
+/// 8), each evaluated at every available width, world tips and arm tips.
+#[test]
+fn batches_equal_single_states_bit_for_bit_at_every_width() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    let mut states = [RobotState::<CAP>::default(); 41];
+    let mut q = [[0.0; CAP]; 41];
+    let mut out = [Vector3::zeros(); 41];
+    let mut lengths_not_multiple = 0;
+    for batch in 0..10_000 {
+        let dof = 1 + batch % CAP;
+        let robot = random_robot(&mut rng, dof);
+        let len = rng.random_range(1..=41usize);
+        if len % 8 != 0 {
+            lengths_not_multiple += 1;
+        }
+        for (s, qi) in states[..len].iter_mut().zip(&mut q[..len]) {
+            *s = random_state(&mut rng, dof);
+            *qi = s.q;
+        }
+        for w in widths() {
+            robot.forward_batch_at(w, &states[..len], &mut out[..len]).unwrap();
+            for (k, (s, o)) in states[..len].iter().zip(&out[..len]).enumerate() {
+                let want = robot.forward(s);
+                assert!(
+                    same_bits(o, &want),
+                    "batch {batch} state {k} width {w:?} dof {dof}: {o:?} != {want:?}"
+                );
+            }
+            robot.arm().tip_positions_at(w, &q[..len], &mut out[..len]).unwrap();
+            for (k, (qi, o)) in q[..len].iter().zip(&out[..len]).enumerate() {
+                let want = robot.arm().tip_position(qi);
+                assert!(same_bits(o, &want), "arm: batch {batch} state {k} width {w:?}");
+            }
+        }
+    }
+    // 36 of the 41 lengths are not a multiple of 8.
+    assert!(lengths_not_multiple > 8_000, "{lengths_not_multiple}");
+}
+
+#[test]
+fn nan_states_give_nan_like_the_single_state_path() {
+    let robot: MobileManipulator<CAP> = iiwa14();
+    let mut states = [robot.home(); 5];
+    states[2].q[3] = f64::NAN;
+    states[4].cart.psi = f64::NAN;
+    let mut out = [Vector3::zeros(); 5];
+    for w in widths() {
+        robot.forward_batch_at(w, &states, &mut out).unwrap();
+        for (s, o) in states.iter().zip(&out) {
+            let want = robot.forward(s);
+            for (a, b) in o.iter().zip(want.iter()) {
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+            }
+        }
+        assert!(out[2].x.is_nan() && out[4].x.is_nan() && out[0].x.is_finite());
+    }
+}
+
+#[test]
+fn bad_batches_are_typed_errors_and_leave_the_output_alone() {
+    let robot: MobileManipulator<7> = iiwa14();
+    let states = [robot.home(); 3];
+    let mut out = [Vector3::new(1.0, 2.0, 3.0); 2];
+    assert_eq!(
+        robot.forward_batch(&states, &mut out),
+        Err(BatchError::LengthMismatch { states: 3, out: 2 })
+    );
+    assert_eq!(out[0], Vector3::new(1.0, 2.0, 3.0));
+    assert_eq!(robot.forward_batch(&[], &mut []), Err(BatchError::Empty));
+    assert_eq!(robot.arm().tip_positions(&[], &mut []), Err(BatchError::Empty));
+    for w in Width::ALL {
+        let r = robot.forward_batch_at(w, &states, &mut [Vector3::zeros(); 3]);
+        assert_eq!(r.is_ok(), w.is_available());
+        if !w.is_available() {
+            assert_eq!(r, Err(BatchError::WidthUnavailable(w)));
+        }
+    }
+}
