@@ -3,14 +3,21 @@
 //!
 //! Every call gets a different state from a precomputed ring of random states within the
 //! joint limits, so that neither branch prediction nor the optimiser sees a constant input.
-//! Target: `fk/iiwa14_cart` ≤ 60 ns. Run with `cargo bench -p baornn-benches --bench fk`.
+//! Targets: `fk/iiwa14_cart` ≤ 60 ns; `fk/iiwa14_cart_batch64` (64 states per iteration
+//! through `forward_batch`, at the widest width the CPU has) ≤ 1.28 µs, i.e. 20 ns a state.
+//! `fk/iiwa14_cart_batch64_<width>` force each width the CPU offers.
+//! Run with `cargo bench -p baornn-benches --bench fk`.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
 use baornn_benches::state_ring;
 use criterion::{criterion_group, criterion_main, Criterion};
-use mm_kinematics::{iiwa14, MobileManipulator, RobotState};
+use mm_kinematics::{iiwa14, MobileManipulator, RobotState, Width};
+use nalgebra::Vector3;
+
+/// States per iteration of the batched benchmarks.
+const BATCH: usize = 64;
 
 /// Ring length: a power of two (the index wraps with a mask) and small enough for L1.
 const RING: usize = 1024;
@@ -84,6 +91,37 @@ fn fk(c: &mut Criterion) {
             robot.forward(black_box(&states[i]))
         })
     });
+    // The batch is checked against `forward` bit for bit once, outside the timing.
+    let mut out = [Vector3::zeros(); BATCH];
+    for w in Width::ALL.into_iter().filter(|w| w.is_available()) {
+        robot
+            .forward_batch_at(w, &states[..BATCH], &mut out)
+            .expect("a valid batch");
+        for (s, o) in states.iter().zip(&out) {
+            assert_eq!(robot.forward(s), *o, "batch at {w:?} differs from forward");
+        }
+    }
+    let mut j = 0;
+    group.bench_function("iiwa14_cart_batch64", |b| {
+        b.iter(|| {
+            j = (j + BATCH) & (RING - 1);
+            robot
+                .forward_batch(black_box(&states[j..j + BATCH]), &mut out)
+                .expect("a valid batch");
+            black_box(&out);
+        })
+    });
+    for w in Width::ALL.into_iter().filter(|w| w.is_available()) {
+        group.bench_function(format!("iiwa14_cart_batch64_{}", w.name()), |b| {
+            b.iter(|| {
+                j = (j + BATCH) & (RING - 1);
+                robot
+                    .forward_batch_at(w, black_box(&states[j..j + BATCH]), &mut out)
+                    .expect("a valid batch");
+                black_box(&out);
+            })
+        });
+    }
     group.bench_function("iiwa14_arm", |b| {
         b.iter(|| {
             i = (i + 1) & (RING - 1);

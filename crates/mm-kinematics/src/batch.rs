@@ -1,34 +1,37 @@
 //! Batched forward kinematics: many states at once, each joint's arithmetic running across
 //! the lanes of the widest vector unit the processor has.
 //!
-//! States are taken in blocks of `L` lanes and transposed on the stack into
+//! States are taken one vector's worth at a time and transposed on the stack into
 //! structure-of-arrays form (`q[joint][lane]`), so that a joint's sine and cosine and its
-//! 3×3 product are `L` independent copies of the scalar code side by side, which the
-//! compiler emits as packed instructions. `L` follows the [`Width`] picked at run time:
-//! 2 lanes of SSE2 (the x86-64 baseline, and the portable fallback elsewhere), 4 lanes of
-//! AVX2 or 8 lanes of AVX-512. The wider kernels are compiled with those target features
-//! through `pulp`'s safe dispatch, so one binary serves every x86-64 machine. A batch whose
-//! length is not a multiple of `L` ends with one padded block whose extra lanes are dropped.
+//! 3×3 product are one packed instruction per operation for all lanes. The width is picked
+//! at run time ([`Width::detect`]): 8 lanes of AVX-512 or 4 of AVX2, compiled with those
+//! target features through `pulp`'s safe dispatch, so that one binary serves every x86-64
+//! machine; otherwise the baseline, the single-state code two states at a time
+//! ([`MobileManipulator::forward_pair`], SSE2 on x86-64). A batch whose length is not a
+//! multiple of the lane count ends with one padded vector whose extra lanes are dropped.
 //! Nothing is allocated: a block lives in a few hundred bytes of stack.
 //!
 //! **Equal bit for bit to the single-state path.** Every lane performs exactly the
 //! operations of [`SerialChain::tip_position`] and [`MobileManipulator::forward`], in the
-//! same order, as separate IEEE-754 multiplies and adds: the kernels are written with plain
-//! operators and Rust never contracts `a * b + c` into a fused multiply-add, even where the
-//! processor has FMA. The sines and cosines come from the same staged kernel
-//! (`math::sin_cos_stages`), whose huge-or-NaN fallback is per lane. The property tests
-//! check `to_bits` equality for every width the processor offers.
+//! same order, as separate IEEE-754 multiplies and adds: no fused multiply-add is used even
+//! where the processor has FMA (it would round once where the scalar code rounds twice),
+//! and the vector `sin_cos` is `math::sin_cos` step for step, with the same `libm` fallback
+//! per lane for huge or NaN angles. The unit tests check `to_bits` equality for every width
+//! the processor offers.
 
 use nalgebra::Vector3;
 
+use pulp::{Simd, WithSimd};
+
 use crate::chain::SerialChain;
-use crate::math::sin_cos_stages;
+use crate::math;
 use crate::robot::{MobileManipulator, RobotState};
 
 /// A vector width the batched kernels can run at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Width {
-    /// Two lanes: SSE2 on x86-64 (always there), 128-bit vectors or scalar code elsewhere.
+    /// Two states at a time through the scalar pair path: SSE2 on x86-64 (always there),
+    /// the target's own code elsewhere.
     Baseline,
     /// Four lanes: AVX2 with FMA (x86-64-v3); x86-64 only.
     Avx2,
@@ -120,7 +123,11 @@ impl core::error::Error for BatchError {}
 impl<const N: usize> SerialChain<N> {
     /// [`tip_position`](Self::tip_position) of every joint vector in `q`, written to `out`
     /// (same length), at the widest [`Width`] available; equal to it bit for bit.
-    pub fn tip_positions(&self, q: &[[f64; N]], out: &mut [Vector3<f64>]) -> Result<(), BatchError> {
+    pub fn tip_positions(
+        &self,
+        q: &[[f64; N]],
+        out: &mut [Vector3<f64>],
+    ) -> Result<(), BatchError> {
         self.tip_positions_at(Width::detect(), q, out)
     }
 
@@ -132,7 +139,7 @@ impl<const N: usize> SerialChain<N> {
         out: &mut [Vector3<f64>],
     ) -> Result<(), BatchError> {
         check(width, q.len(), out.len())?;
-        dispatch(width, self, Input::Arm(q), out);
+        dispatch(width, Input::Arm(self, q), out);
         Ok(())
     }
 }
@@ -156,7 +163,7 @@ impl<const N: usize> MobileManipulator<N> {
         out: &mut [Vector3<f64>],
     ) -> Result<(), BatchError> {
         check(width, states.len(), out.len())?;
-        dispatch(width, self.mounted(), Input::Robot(states), out);
+        dispatch(width, Input::Robot(self, states), out);
         Ok(())
     }
 }
@@ -178,154 +185,264 @@ fn check(width: Width, states: usize, out: usize) -> Result<(), BatchError> {
 /// planar pose then maps the mounted arm's tip into the world).
 #[derive(Clone, Copy)]
 enum Input<'a, const N: usize> {
-    Arm(&'a [[f64; N]]),
-    Robot(&'a [RobotState<N>]),
+    Arm(&'a SerialChain<N>, &'a [[f64; N]]),
+    Robot(&'a MobileManipulator<N>, &'a [RobotState<N>]),
 }
 
-/// One batch at `L` lanes; `with_simd` runs inside a function compiled with the chosen
-/// width's target features, and everything it calls is `#[inline(always)]` so that it is
-/// compiled there too.
-struct Job<'a, const N: usize, const L: usize> {
-    chain: &'a SerialChain<N>,
+/// Largest lane count of any width: the size of the stack buffers blocks are gathered into.
+const MAX_LANES: usize = 8;
+
+/// One batch; `with_simd` runs inside a function compiled with the chosen width's target
+/// features, and everything it calls is `#[inline(always)]` so that it is compiled there too.
+struct Job<'a, const N: usize> {
     input: Input<'a, N>,
     out: &'a mut [Vector3<f64>],
 }
 
-impl<const N: usize, const L: usize> pulp::WithSimd for Job<'_, N, L> {
+impl<const N: usize> WithSimd for Job<'_, N> {
     type Output = ();
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        run::<N, L>(self.chain, self.input, self.out);
+    fn with_simd<S: Simd>(self, simd: S) {
+        run(simd, self.input, self.out);
     }
 }
 
-fn dispatch<const N: usize>(
-    width: Width,
-    chain: &SerialChain<N>,
-    input: Input<'_, N>,
-    out: &mut [Vector3<f64>],
-) {
+fn dispatch<const N: usize>(width: Width, input: Input<'_, N>, out: &mut [Vector3<f64>]) {
+    let job = Job { input, out };
     #[cfg(target_arch = "x86_64")]
     match width {
         Width::Avx512 => {
             if let Some(simd) = pulp::x86::V4::try_new() {
-                let job = Job::<N, 8> { chain, input, out };
-                return pulp::Simd::vectorize(simd, job);
+                return Simd::vectorize(simd, job);
             }
         }
         Width::Avx2 => {
             if let Some(simd) = pulp::x86::V3::try_new() {
-                let job = Job::<N, 4> { chain, input, out };
-                return pulp::Simd::vectorize(simd, job);
+                return Simd::vectorize(simd, job);
             }
         }
         Width::Baseline => {}
     }
-    // `check` has ruled out an unavailable width; the baseline needs no target features.
+    // `check` has ruled out an unavailable width. The baseline is the single-state code two
+    // states at a time (the interleaved pair), which keeps both SSE2 pipes busy: emulated
+    // two-lane vectors (`pulp::Scalar128b`) measured slower than it (batch_speed example).
     let _ = width;
-    run::<N, 2>(chain, input, out);
+    baseline(job.input, job.out);
 }
 
-#[inline(always)]
-fn run<const N: usize, const L: usize>(
-    chain: &SerialChain<N>,
-    input: Input<'_, N>,
-    out: &mut [Vector3<f64>],
-) {
+fn baseline<const N: usize>(input: Input<'_, N>, out: &mut [Vector3<f64>]) {
     match input {
-        Input::Arm(q) => {
-            for (qs, os) in q.chunks(L).zip(out.chunks_mut(L)) {
-                let mut lanes = [[0.0; L]; N];
-                for (l, ql) in qs.iter().enumerate() {
-                    for (lane, &v) in lanes.iter_mut().zip(ql) {
-                        lane[l] = v;
-                    }
-                }
-                let [px, py, pz] = chain_block::<N, L>(chain, &lanes);
-                for (l, o) in os.iter_mut().enumerate() {
-                    *o = Vector3::new(px[l], py[l], pz[l]);
-                }
+        Input::Arm(chain, q) => {
+            let mut pairs = q.chunks_exact(2);
+            let mut outs = out.chunks_exact_mut(2);
+            for (qs, os) in (&mut pairs).zip(&mut outs) {
+                let [a, b] = chain.tip_position_pair(&qs[0], &qs[1]);
+                (os[0], os[1]) = (a, b);
+            }
+            if let ([qa], [oa]) = (pairs.remainder(), outs.into_remainder()) {
+                *oa = chain.tip_position(qa);
             }
         }
-        Input::Robot(states) => {
-            for (ss, os) in states.chunks(L).zip(out.chunks_mut(L)) {
-                robot_block::<N, L>(chain, ss, os);
+        Input::Robot(robot, states) => {
+            let mut pairs = states.chunks_exact(2);
+            let mut outs = out.chunks_exact_mut(2);
+            for (ss, os) in (&mut pairs).zip(&mut outs) {
+                let [a, b] = robot.forward_pair(&ss[0], &ss[1]);
+                (os[0], os[1]) = (a, b);
+            }
+            if let ([sa], [oa]) = (pairs.remainder(), outs.into_remainder()) {
+                *oa = robot.forward(sa);
             }
         }
     }
 }
 
-/// World tips of up to `L` states: the mounted arm's tip across lanes, then the cart's
-/// planar rotation and translation as [`MobileManipulator::forward`] applies them.
 #[inline(always)]
-fn robot_block<const N: usize, const L: usize>(
+fn load<S: Simd>(lanes: &[f64; MAX_LANES]) -> S::f64s {
+    bytemuck::pod_read_unaligned(bytemuck::cast_slice(&lanes[..S::F64_LANES]))
+}
+
+#[inline(always)]
+fn store<S: Simd>(v: S::f64s) -> [f64; MAX_LANES] {
+    let mut lanes = [0.0; MAX_LANES];
+    bytemuck::cast_slice_mut::<f64, u8>(&mut lanes[..S::F64_LANES])
+        .copy_from_slice(bytemuck::bytes_of(&v));
+    lanes
+}
+
+#[inline(always)]
+fn run<S: Simd, const N: usize>(simd: S, input: Input<'_, N>, out: &mut [Vector3<f64>]) {
+    let lanes = S::F64_LANES;
+    match input {
+        Input::Arm(chain, q) => {
+            let dof = chain.dof();
+            for (qs, os) in q.chunks(lanes).zip(out.chunks_mut(lanes)) {
+                // Padding lanes hold zeros; their results are dropped.
+                let mut buf = [[0.0; MAX_LANES]; N];
+                for (l, ql) in qs.iter().enumerate() {
+                    for (lane, &v) in buf.iter_mut().zip(&ql[..dof]) {
+                        lane[l] = v;
+                    }
+                }
+                let p = chain_block(simd, chain, &buf).map(store::<S>);
+                for (l, o) in os.iter_mut().enumerate() {
+                    *o = Vector3::new(p[0][l], p[1][l], p[2][l]);
+                }
+            }
+        }
+        Input::Robot(robot, states) => {
+            for (ss, os) in states.chunks(lanes).zip(out.chunks_mut(lanes)) {
+                robot_block(simd, robot.mounted(), ss, os);
+            }
+        }
+    }
+}
+
+/// World tips of up to one vector of states: the mounted arm's tip across lanes, then the
+/// cart's planar rotation and translation as [`MobileManipulator::forward`] applies them.
+#[inline(always)]
+fn robot_block<S: Simd, const N: usize>(
+    simd: S,
     mounted: &SerialChain<N>,
     states: &[RobotState<N>],
     out: &mut [Vector3<f64>],
 ) {
-    // Padding lanes hold the zero state; their results are dropped.
-    let mut q = [[0.0; L]; N];
-    let (mut x, mut y, mut psi) = ([0.0; L], [0.0; L], [0.0; L]);
+    let dof = mounted.dof();
+    let mut q = [[0.0; MAX_LANES]; N];
+    let mut cart = [[0.0; MAX_LANES]; 3];
     for (l, s) in states.iter().enumerate() {
-        for (lane, &v) in q.iter_mut().zip(&s.q) {
+        for (lane, &v) in q.iter_mut().zip(&s.q[..dof]) {
             lane[l] = v;
         }
-        x[l] = s.cart.x;
-        y[l] = s.cart.y;
-        psi[l] = s.cart.psi;
+        cart[0][l] = s.cart.x;
+        cart[1][l] = s.cart.y;
+        cart[2][l] = s.cart.psi;
     }
-    let [px, py, pz] = chain_block::<N, L>(mounted, &q);
-    let (s, c) = sin_cos_stages(&psi, L);
-    let mut wx = [0.0; L];
-    let mut wy = [0.0; L];
-    for l in 0..L {
-        wx[l] = x[l] + c[l] * px[l] - s[l] * py[l];
-        wy[l] = y[l] + s[l] * px[l] + c[l] * py[l];
-    }
+    let [px, py, pz] = chain_block(simd, mounted, &q);
+    let [x, y, psi] = cart.map(|c| load::<S>(&c));
+    let (s, c) = sin_cos(simd, psi);
+    let wx = simd.sub_f64s(simd.add_f64s(x, simd.mul_f64s(c, px)), simd.mul_f64s(s, py));
+    let wy = simd.add_f64s(simd.add_f64s(y, simd.mul_f64s(s, px)), simd.mul_f64s(c, py));
+    let [wx, wy, wz] = [wx, wy, pz].map(store::<S>);
     for (l, o) in out.iter_mut().enumerate() {
-        *o = Vector3::new(wx[l], wy[l], pz[l]);
+        *o = Vector3::new(wx[l], wy[l], wz[l]);
     }
 }
 
-/// [`SerialChain::tip_position`] of `L` joint vectors given joint by joint (`q[j][lane]`),
-/// returned coordinate by coordinate. Mirrors `tip_position` and `joint_step` operation for
-/// operation (see the module docs).
+/// [`SerialChain::tip_position`] of one vector of joint vectors given joint by joint
+/// (`q[j][lane]`), returned coordinate by coordinate. Mirrors `tip_position` and
+/// `joint_step` operation for operation (see the module docs).
 #[inline(always)]
-fn chain_block<const N: usize, const L: usize>(
+fn chain_block<S: Simd, const N: usize>(
+    simd: S,
     chain: &SerialChain<N>,
-    q: &[[f64; L]; N],
-) -> [[f64; L]; 3] {
+    q: &[[f64; MAX_LANES]; N],
+) -> [S::f64s; 3] {
     let (links, prismatic, tip) = chain.z_form();
-    let mut v = [[tip.x; L], [tip.y; L], [tip.z; L]];
+    let (mul, add, sub) = (
+        |a, b| simd.mul_f64s(a, b),
+        |a, b| simd.add_f64s(a, b),
+        |a, b| simd.sub_f64s(a, b),
+    );
+    let splat = |x| simd.splat_f64s(x);
+    let mut v = [splat(tip.x), splat(tip.y), splat(tip.z)];
     for (i, (link, &is_prismatic)) in links.iter().zip(prismatic).enumerate().rev() {
         let m = &link.rotation;
         let t = &link.translation;
-        let mut next = [[0.0; L]; 3];
-        if is_prismatic {
-            // `link.transform_point(v + q·e_z)`: nalgebra's 3×3 product sums column by column,
-            // (m0·x + m1·y) + m2·z, then adds the translation.
-            for l in 0..L {
-                let z = v[2][l] + q[i][l];
-                for (r, row) in next.iter_mut().enumerate() {
-                    row[l] = m[(r, 0)] * v[0][l] + m[(r, 1)] * v[1][l] + m[(r, 2)] * z + t[r];
-                }
-            }
+        let qi = load::<S>(&q[i]);
+        v = if is_prismatic {
+            // `link.transform_point(v + q·e_z)`: nalgebra's 3×3 product sums column by
+            // column, (m0·x + m1·y) + m2·z, then the translation is added.
+            let z = add(v[2], qi);
+            core::array::from_fn(|r| {
+                let sum = add(mul(splat(m[(r, 0)]), v[0]), mul(splat(m[(r, 1)]), v[1]));
+                add(add(sum, mul(splat(m[(r, 2)]), z)), splat(t[r]))
+            })
         } else {
             // The fold M·Rz(q) of `joint_step`: a0 = m0·c + m1·s, a1 = m1·c − m0·s, then
-            // a0·x + a1·y + m2·z + t.
-            let (s, c) = sin_cos_stages(&q[i], L);
-            for l in 0..L {
-                for (r, row) in next.iter_mut().enumerate() {
-                    let a0 = m[(r, 0)] * c[l] + m[(r, 1)] * s[l];
-                    let a1 = m[(r, 1)] * c[l] - m[(r, 0)] * s[l];
-                    row[l] = a0 * v[0][l] + a1 * v[1][l] + m[(r, 2)] * v[2][l] + t[r];
-                }
-            }
-        }
-        v = next;
+            // ((a0·x + a1·y) + m2·z) + t.
+            let (s, c) = sin_cos(simd, qi);
+            core::array::from_fn(|r| {
+                let (m0, m1, m2) = (splat(m[(r, 0)]), splat(m[(r, 1)]), splat(m[(r, 2)]));
+                let a0 = add(mul(m0, c), mul(m1, s));
+                let a1 = sub(mul(m1, c), mul(m0, s));
+                let sum = add(mul(a0, v[0]), mul(a1, v[1]));
+                add(add(sum, mul(m2, v[2])), splat(t[r]))
+            })
+        };
     }
     v
+}
+
+/// `math::sin_cos` lane by lane, operation for operation: Cody–Waite reduction, the fdlibm
+/// kernels, the branch-free quadrant fix-up on the bit patterns, and `libm` for the lanes
+/// of magnitude 1e5 or more or NaN.
+#[inline(always)]
+fn sin_cos<S: Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
+    let (mul, add, sub) = (
+        |a, b| simd.mul_f64s(a, b),
+        |a, b| simd.add_f64s(a, b),
+        |a, b| simd.sub_f64s(a, b),
+    );
+    let splat = |x| simd.splat_f64s(x);
+    let ok = simd.less_than_f64s(simd.abs_f64s(x), splat(math::FAST_RANGE));
+    let xi = simd.select_f64s(ok, x, splat(0.0));
+    let shifted = add(
+        mul(xi, splat(core::f64::consts::FRAC_2_PI)),
+        splat(math::ROUND_MAGIC),
+    );
+    let k = sub(shifted, splat(math::ROUND_MAGIC));
+    let r = sub(
+        sub(xi, mul(k, splat(math::PIO2_HI))),
+        mul(k, splat(math::PIO2_LO)),
+    );
+
+    let z = mul(r, r);
+    // The kernels' nested forms, innermost first (the same operations in the same order).
+    let horner = |coefficients: &[f64]| {
+        let mut p = splat(coefficients[0]);
+        for &k in &coefficients[1..] {
+            p = add(splat(k), mul(z, p));
+        }
+        p
+    };
+    let poly = horner(&[math::S6, math::S5, math::S4, math::S3, math::S2]);
+    let sin = add(r, mul(mul(r, z), add(splat(math::S1), mul(z, poly))));
+    let poly = mul(
+        z,
+        horner(&[math::C6, math::C5, math::C4, math::C3, math::C2, math::C1]),
+    );
+    let hz = mul(splat(0.5), z);
+    let w = sub(splat(1.0), hz);
+    let cos = add(w, add(sub(sub(splat(1.0), w), hz), mul(z, poly)));
+
+    // Quadrant k mod 4 from the low mantissa bits of `shifted` (see `math::quadrant_fix`).
+    let bits = |v| simd.transmute_f64s_u64s(v);
+    let u = |v| simd.splat_u64s(v);
+    let q = simd.transmute_u64s_f64s(shifted);
+    let swap = simd.equal_u64s(simd.and_u64s(q, u(1)), u(1));
+    let (sb, cb) = (simd.transmute_u64s_f64s(sin), simd.transmute_u64s_f64s(cos));
+    let a = simd.select_u64s(swap, cb, sb);
+    let b = simd.select_u64s(swap, sb, cb);
+    let sign = u(1 << 63);
+    let sin_neg = simd.equal_u64s(simd.and_u64s(q, u(2)), u(2));
+    let cos_neg = simd.equal_u64s(simd.and_u64s(simd.add_u64s(q, u(1)), u(2)), u(2));
+    let sin_sign = simd.select_u64s(sin_neg, sign, u(0));
+    let cos_sign = simd.select_u64s(cos_neg, sign, u(0));
+    let mut s = bits(simd.xor_u64s(a, sin_sign));
+    let mut c = bits(simd.xor_u64s(b, cos_sign));
+
+    if simd.first_true_m64s(simd.not_m64s(ok)) < S::F64_LANES {
+        let (xs, mut ss, mut cs) = (store::<S>(x), store::<S>(s), store::<S>(c));
+        for l in 0..S::F64_LANES {
+            if xs[l].is_nan() || xs[l].abs() >= math::FAST_RANGE {
+                (ss[l], cs[l]) = (libm::sin(xs[l]), libm::cos(xs[l]));
+            }
+        }
+        (s, c) = (load::<S>(&ss), load::<S>(&cs));
+    }
+    (s, c)
 }
 
 #[cfg(test)]

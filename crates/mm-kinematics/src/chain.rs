@@ -203,7 +203,11 @@ impl<const N: usize> SerialChain<N> {
     #[inline(always)]
     pub(crate) fn z_form(&self) -> (&[RigidTransform], &[bool], &Vector3<f64>) {
         let n = self.dof;
-        (&self.links[..n], &self.prismatic[..n], &self.tip_z.translation)
+        (
+            &self.links[..n],
+            &self.prismatic[..n],
+            &self.tip_z.translation,
+        )
     }
 
     /// Prepends a fixed transform to the chain's base (used to mount the arm on a cart).

@@ -12,26 +12,26 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 // pi/2 split so that `k * PIO2_HI` is exact for |k| < 2^20 (fdlibm's pio2_1 / pio2_1t).
-const PIO2_HI: f64 = 1.570_796_326_734_125_614_17e+00;
-const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11;
+pub(crate) const PIO2_HI: f64 = 1.570_796_326_734_125_614_17e+00;
+pub(crate) const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11;
 /// Above this, fall back to `libm`'s full range reduction.
-const FAST_RANGE: f64 = 1.0e5;
+pub(crate) const FAST_RANGE: f64 = 1.0e5;
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer.
-const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+pub(crate) const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
-const S1: f64 = -1.666_666_666_666_663_243_48e-01;
-const S2: f64 = 8.333_333_333_322_489_461_24e-03;
-const S3: f64 = -1.984_126_982_985_794_931_34e-04;
-const S4: f64 = 2.755_731_370_707_006_767_89e-06;
-const S5: f64 = -2.505_076_025_340_686_341_95e-08;
-const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+pub(crate) const S1: f64 = -1.666_666_666_666_663_243_48e-01;
+pub(crate) const S2: f64 = 8.333_333_333_322_489_461_24e-03;
+pub(crate) const S3: f64 = -1.984_126_982_985_794_931_34e-04;
+pub(crate) const S4: f64 = 2.755_731_370_707_006_767_89e-06;
+pub(crate) const S5: f64 = -2.505_076_025_340_686_341_95e-08;
+pub(crate) const S6: f64 = 1.589_690_995_211_550_102_21e-10;
 
-const C1: f64 = 4.166_666_666_666_660_190_37e-02;
-const C2: f64 = -1.388_888_888_887_410_957_49e-03;
-const C3: f64 = 2.480_158_728_947_672_941_78e-05;
-const C4: f64 = -2.755_731_435_139_066_330_35e-07;
-const C5: f64 = 2.087_572_321_298_174_827_90e-09;
-const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+pub(crate) const C1: f64 = 4.166_666_666_666_660_190_37e-02;
+pub(crate) const C2: f64 = -1.388_888_888_887_410_957_49e-03;
+pub(crate) const C3: f64 = 2.480_158_728_947_672_941_78e-05;
+pub(crate) const C4: f64 = -2.755_731_435_139_066_330_35e-07;
+pub(crate) const C5: f64 = 2.087_572_321_298_174_827_90e-09;
+pub(crate) const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
 #[inline(always)]
 fn kernel_sin(x: f64) -> f64 {
@@ -83,7 +83,7 @@ pub fn sin_cos_prefix<const N: usize>(x: &[f64; N], len: usize) -> ([f64; N], [f
 }
 
 #[inline(always)]
-pub(crate) fn sin_cos_stages<const N: usize>(x: &[f64; N], len: usize) -> ([f64; N], [f64; N]) {
+fn sin_cos_stages<const N: usize>(x: &[f64; N], len: usize) -> ([f64; N], [f64; N]) {
     let mut shifted = [0.0; N];
     let mut r = [0.0; N];
     let mut all_in_range = true;

@@ -46,7 +46,11 @@ fn random_chain(rng: &mut Xoshiro256PlusPlus, dof: usize) -> SerialChain<CAP> {
         };
         let xyz = [0; 3].map(|_| rng.random_range(-0.5..0.5));
         let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-        let axis = if axis.norm() < 0.1 { Vector3::z() } else { axis };
+        let axis = if axis.norm() < 0.1 {
+            Vector3::z()
+        } else {
+            axis
+        };
         let joint = Joint::new(
             kind,
             RigidTransform::from_xyz_rpy(xyz, *frame),
@@ -74,20 +78,22 @@ fn random_robot(rng: &mut Xoshiro256PlusPlus, dof: usize) -> MobileManipulator<C
 }
 
 fn random_state(rng: &mut Xoshiro256PlusPlus, dof: usize) -> RobotState<CAP> {
-    let mut s = RobotState::default();
-    s.cart = CartPose {
+    let cart = CartPose {
         x: rng.random_range(-50.0..50.0),
         y: rng.random_range(-50.0..50.0),
         psi: angle(rng),
     };
-    for q in &mut s.q[..dof] {
-        *q = angle(rng);
+    let mut q = [0.0; CAP];
+    for qi in &mut q[..dof] {
+        *qi = angle(rng);
     }
-    s
+    RobotState { cart, q }
 }
 
 fn same_bits(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 #[test]
@@ -123,7 +129,9 @@ fn batches_equal_single_states_bit_for_bit_at_every_width() {
             *qi = s.q;
         }
         for w in widths() {
-            robot.forward_batch_at(w, &states[..len], &mut out[..len]).unwrap();
+            robot
+                .forward_batch_at(w, &states[..len], &mut out[..len])
+                .unwrap();
             for (k, (s, o)) in states[..len].iter().zip(&out[..len]).enumerate() {
                 let want = robot.forward(s);
                 assert!(
@@ -131,10 +139,16 @@ fn batches_equal_single_states_bit_for_bit_at_every_width() {
                     "batch {batch} state {k} width {w:?} dof {dof}: {o:?} != {want:?}"
                 );
             }
-            robot.arm().tip_positions_at(w, &q[..len], &mut out[..len]).unwrap();
+            robot
+                .arm()
+                .tip_positions_at(w, &q[..len], &mut out[..len])
+                .unwrap();
             for (k, (qi, o)) in q[..len].iter().zip(&out[..len]).enumerate() {
                 let want = robot.arm().tip_position(qi);
-                assert!(same_bits(o, &want), "arm: batch {batch} state {k} width {w:?}");
+                assert!(
+                    same_bits(o, &want),
+                    "arm: batch {batch} state {k} width {w:?}"
+                );
             }
         }
     }
@@ -172,7 +186,10 @@ fn bad_batches_are_typed_errors_and_leave_the_output_alone() {
     );
     assert_eq!(out[0], Vector3::new(1.0, 2.0, 3.0));
     assert_eq!(robot.forward_batch(&[], &mut []), Err(BatchError::Empty));
-    assert_eq!(robot.arm().tip_positions(&[], &mut []), Err(BatchError::Empty));
+    assert_eq!(
+        robot.arm().tip_positions(&[], &mut []),
+        Err(BatchError::Empty)
+    );
     for w in Width::ALL {
         let r = robot.forward_batch_at(w, &states, &mut [Vector3::zeros(); 3]);
         assert_eq!(r.is_ok(), w.is_available());
