@@ -81,6 +81,33 @@ impl<const N: usize> TrackingProblem<N> {
         self.robot.forward_pair(a, b).map(|p| (target - p).norm())
     }
 
+    /// The objective at many states through the batched kinematics
+    /// ([`MobileManipulator::forward_batch`]): `values[i]` is
+    /// [`objective`](Self::objective)`(target, &states[i])`, bit for bit, for the first
+    /// `min(states.len(), values.len())` states. Works in blocks on the stack; never allocates.
+    pub fn objective_batch(
+        &self,
+        target: &Vector3<f64>,
+        states: &[RobotState<N>],
+        values: &mut [f64],
+    ) {
+        const BLOCK: usize = 64;
+        let mut tips = [Vector3::zeros(); BLOCK];
+        for (ss, vs) in states.chunks(BLOCK).zip(values.chunks_mut(BLOCK)) {
+            let k = ss.len().min(vs.len());
+            let (ss, tips) = (&ss[..k], &mut tips[..k]);
+            if self.robot.forward_batch(ss, tips).is_err() {
+                // Unreachable (the block is non-empty and the lengths agree); kept total.
+                for (tip, s) in tips.iter_mut().zip(ss) {
+                    *tip = self.robot.forward(s);
+                }
+            }
+            for (v, tip) in vs.iter_mut().zip(tips.iter()) {
+                *v = (target - tip).norm();
+            }
+        }
+    }
+
     /// The set of states reachable from `current` in one tick.
     pub fn feasible_set(&self, current: &RobotState<N>) -> FeasibleSet<'_, N> {
         FeasibleSet::new(self, current)

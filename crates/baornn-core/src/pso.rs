@@ -182,8 +182,26 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     }
 }
 
-impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
-    fn tick(
+impl<const N: usize, const S: usize> Pso<N, S> {
+    /// The objective of particles `..n` into `self.value`: through the batched kinematics, or
+    /// (`BATCH = false`, the tests' reference) one state at a time. Both give the same bits.
+    fn evaluate<const BATCH: bool>(
+        &mut self,
+        problem: &TrackingProblem<N>,
+        target: &Vector3<f64>,
+        n: usize,
+    ) {
+        if BATCH {
+            problem.objective_batch(target, &self.position[..n], &mut self.value[..n]);
+        } else {
+            for (v, x) in self.value[..n].iter_mut().zip(&self.position[..n]) {
+                *v = problem.objective(target, x);
+            }
+        }
+    }
+
+    /// One tick; the swarm is moved (and projected) as a whole, then evaluated in one batch.
+    fn tick_with<const BATCH: bool>(
         &mut self,
         problem: &TrackingProblem<N>,
         current: &RobotState<N>,
@@ -242,17 +260,18 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 v.set(i, range * (2.0 * self.uniform() - 1.0));
             }
             let wheels = set.project(&mut x);
-            let g = problem.objective(target, &x);
-            evaluations += 1;
             self.position[p] = x;
             self.velocity[p] = v;
             self.best_position[p] = x;
-            self.best_value[p] = g;
             self.best_wheels[p] = wheels;
-            // Particle 0 is the current state, reached with the wheels at rest.
-            if p == 0 {
-                self.best_wheels[p] = WheelSpeeds::default();
-            }
+        }
+        // Particle 0 is the current state, reached with the wheels at rest.
+        self.best_wheels[0] = WheelSpeeds::default();
+        self.evaluate::<BATCH>(problem, target, n);
+        evaluations += n as u32;
+        for p in 0..n {
+            let g = self.value[p];
+            self.best_value[p] = g;
             if g < g_best {
                 g_best = g;
                 i_best = p;
@@ -354,13 +373,12 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 {
                     update(xq, vq, *oq, *sq, *lq, *hq);
                 }
-                let wheels = set.project(&mut x);
-                self.value[p] = problem.objective(target, &x);
-                self.wheels[p] = wheels;
-                evaluations += 1;
+                self.wheels[p] = set.project(&mut x);
                 self.position[p] = x;
                 self.velocity[p] = v;
             }
+            self.evaluate::<BATCH>(problem, target, n);
+            evaluations += n as u32;
             for p in 0..n {
                 if self.value[p] < self.best_value[p] {
                     self.best_value[p] = self.value[p];
@@ -413,6 +431,17 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             wheel_speeds: self.best_wheels[i_best],
         })
     }
+}
+
+impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
+    fn tick(
+        &mut self,
+        problem: &TrackingProblem<N>,
+        current: &RobotState<N>,
+        target: &Vector3<f64>,
+    ) -> Result<TickOutcome<N>, CoreError> {
+        self.tick_with::<true>(problem, current, target)
+    }
 
     fn reseed(&mut self, seed: u64) {
         self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
@@ -420,5 +449,59 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
 
     fn name(&self) -> &'static str {
         "pso"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use mm_kinematics::iiwa14;
+
+    use super::*;
+    use crate::trajectory::{Circle, Rectangle, Rhodonea, Trajectory};
+
+    /// The swarm evaluated in one batch gives the same ticks, bit for bit, as the same swarm
+    /// evaluated one particle at a time (the pre-batch code path): 15 chained ticks per run,
+    /// three paths, both constraint sets, three seeds each, every field of every outcome.
+    #[test]
+    fn batched_evaluation_equals_single_state_evaluation_bit_for_bit() {
+        let paths: [&dyn Trajectory; 3] =
+            [&Circle::paper(), &Rectangle::paper(), &Rhodonea::paper()];
+        let problems = [
+            TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap(),
+            TrackingProblem::new(iiwa14::<7>(), 0.01).unwrap(),
+        ];
+        let mut ticks = 0;
+        for (k, path) in paths.iter().enumerate() {
+            for problem in &problems {
+                for seed in 0..3 {
+                    let seed = seed + 10 * k as u64;
+                    let mut batch = Pso::<7, 100>::new(PsoParams::default(), seed).unwrap();
+                    let mut single = batch.clone();
+                    let (mut a, mut b) = (problem.robot().home(), problem.robot().home());
+                    for step in 1..=15 {
+                        let target = path.position(step as f64 * 0.01);
+                        let oa = batch.tick_with::<true>(problem, &a, &target).unwrap();
+                        let ob = single.tick_with::<false>(problem, &b, &target).unwrap();
+                        // `==` on f64 would let -0.0 equal 0.0: compare the bits.
+                        let bits = |o: &TickOutcome<7>| {
+                            let mut v = [0u64; 14];
+                            for (i, x) in v.iter_mut().enumerate().take(10) {
+                                *x = o.state.get(i).to_bits();
+                            }
+                            v[10] = o.objective.to_bits();
+                            v[11] = o.wheel_speeds.left.to_bits();
+                            v[12] = o.wheel_speeds.right.to_bits();
+                            v[13] = (u64::from(o.evaluations) << 32) | u64::from(o.iterations);
+                            v
+                        };
+                        assert_eq!(bits(&oa), bits(&ob), "path {k} seed {seed} tick {step}");
+                        assert!(oa.iterations > 0);
+                        (a, b) = (oa.state, ob.state);
+                        ticks += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(ticks, 270);
     }
 }
