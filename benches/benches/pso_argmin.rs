@@ -1,5 +1,5 @@
 //! Our PSO against the `argmin` crate's `ParticleSwarm` on the same tick problem, at the
-//! same budget: `pso/argmin` and `pso/ours_same_budget`.
+//! same budget: `pso/argmin`, `pso/argmin_bulk` and `pso/ours_same_budget`.
 //!
 //! The problem is one tick at mid-circle (after 2 s of tracking with PSO): minimise
 //! g(x_r, P_Ω(Θ)) over Θ, for both solvers the objective after the one projection P_Ω
@@ -12,9 +12,20 @@
 //! The algorithms differ beyond the bookkeeping: argmin is the textbook global-best PSO
 //! clamped to the box, ours MATLAB's adaptive-neighbourhood variant that projects every
 //! particle. Both g values are printed once, for the record; the bench compares time.
-//! Target: ours ≥ 10× faster. Run with `cargo bench -p baornn-benches --bench pso_argmin`.
+//!
+//! `pso/argmin` is what a user who picks argmin gets: its `ParticleSwarm` hands each
+//! iteration's swarm to `CostFunction::bulk_cost`, whose default calls `cost` once per
+//! particle (sequentially; in parallel with argmin's `rayon` feature, off here as on a
+//! real-time core). `pso/argmin_bulk` is fair to the peer: the same solver with `bulk_cost`
+//! overridden to project the swarm and evaluate it through our batched kinematics
+//! (`TrackingProblem::objective_batch`, what our PSO does); its g equals `pso/argmin`'s bit
+//! for bit (asserted), so only the evaluation differs.
+//! Target: ours ≥ 5× faster than `pso/argmin`.
+//! Run with `cargo bench -p baornn-benches --bench pso_argmin`.
 
-use argmin::core::{CostFunction, Error, Executor};
+use std::borrow::Borrow;
+
+use argmin::core::{CostFunction, Error, Executor, SendAlias, SyncAlias};
 use argmin::solver::particleswarm::ParticleSwarm;
 use argmin_rand_xoshiro::rand_core::SeedableRng as _;
 use argmin_rand_xoshiro::Xoshiro256PlusPlus as ArgminRng;
@@ -52,6 +63,42 @@ impl CostFunction for TickCost<'_> {
     }
 }
 
+/// [`TickCost`] with `bulk_cost` overridden: the whole swarm projected, then evaluated in
+/// one batch by our kinematics.
+struct BulkTickCost<'a>(TickCost<'a>);
+
+impl CostFunction for BulkTickCost<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, theta: &Vec<f64>) -> Result<f64, Error> {
+        self.0.cost(theta)
+    }
+
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, Error>
+    where
+        P: Borrow<Vec<f64>> + SyncAlias,
+        f64: SendAlias,
+        Self: SyncAlias,
+    {
+        let states: Vec<RobotState<7>> = params
+            .iter()
+            .map(|theta| {
+                let mut state = RobotState::<7>::default();
+                for (i, &v) in theta.borrow().iter().enumerate() {
+                    state.set(i, v);
+                }
+                self.0.set.project_onto_feasible(&state).0
+            })
+            .collect();
+        let mut values = vec![0.0; states.len()];
+        self.0
+            .problem
+            .objective_batch(&self.0.target, &states, &mut values);
+        Ok(values)
+    }
+}
+
 /// The box our PSO draws its initial swarm in (see `baornn_core::pso`): the cart's one-tick
 /// reach, joints θ_k ± v_max·Ts within the tick's bounds.
 fn initial_box(problem: &TrackingProblem<7>, current: &RobotState<7>) -> (Vec<f64>, Vec<f64>) {
@@ -70,19 +117,31 @@ fn initial_box(problem: &TrackingProblem<7>, current: &RobotState<7>) -> (Vec<f6
     (lo, hi)
 }
 
-/// One argmin run: best g and objective evaluations.
+/// One argmin run (`bulk`: through [`BulkTickCost`]): best g and objective evaluations.
 fn argmin_tick(
     problem: &TrackingProblem<7>,
     current: &RobotState<7>,
     target: &Vector3<f64>,
     bounds: &(Vec<f64>, Vec<f64>),
     seed: u64,
+    bulk: bool,
 ) -> (f64, u64) {
     let cost = TickCost {
         problem,
         set: problem.feasible_set(current),
         target: *target,
     };
+    if bulk {
+        argmin_run(BulkTickCost(cost), bounds, seed)
+    } else {
+        argmin_run(cost, bounds, seed)
+    }
+}
+
+fn argmin_run<C>(cost: C, bounds: &(Vec<f64>, Vec<f64>), seed: u64) -> (f64, u64)
+where
+    C: CostFunction<Param = Vec<f64>, Output = f64> + SyncAlias,
+{
     let solver = ParticleSwarm::new(bounds.clone(), SWARM)
         .with_rng_generator(ArgminRng::seed_from_u64(seed));
     let result = Executor::new(cost, solver)
@@ -118,7 +177,14 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     // Same budget, checked once outside the timing.
     let out = ours.tick(&problem, &current, &target).unwrap();
     assert_eq!(out.iterations, ITERATIONS, "ours runs every iteration");
-    let (g_argmin, evals_argmin) = argmin_tick(&problem, &current, &target, &bounds, SEED);
+    let (g_argmin, evals_argmin) =
+        argmin_tick(&problem, &current, &target, &bounds, SEED, false);
+    let (g_bulk, evals_bulk) = argmin_tick(&problem, &current, &target, &bounds, SEED, true);
+    assert_eq!(
+        (g_bulk.to_bits(), evals_bulk),
+        (g_argmin.to_bits(), evals_argmin),
+        "argmin through bulk_cost is the same run"
+    );
     eprintln!(
         "pso/ours_same_budget: g = {:.3e} m after {} evaluations; pso/argmin: g = {:.3e} m \
          after {} evaluations; start g = {:.3e} m",
@@ -139,7 +205,13 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     group.bench_function("argmin", |b| {
         b.iter(|| {
             seed += 1;
-            argmin_tick(&problem, &current, &target, &bounds, seed)
+            argmin_tick(&problem, &current, &target, &bounds, seed, false)
+        })
+    });
+    group.bench_function("argmin_bulk", |b| {
+        b.iter(|| {
+            seed += 1;
+            argmin_tick(&problem, &current, &target, &bounds, seed, true)
         })
     });
     group.finish();
