@@ -30,6 +30,7 @@ from ._baornn import (
     iiwa14,
     paper_trajectories,
     track,
+    track_many,
 )
 
 __all__ = [
@@ -46,4 +47,5 @@ __all__ = [
     "iiwa14",
     "paper_trajectories",
     "track",
+    "track_many",
 ]

@@ -101,9 +101,10 @@ class MobileManipulator:
     @property
     def cart(self) -> DiffDriveCart: ...
     def forward(self, state: ArrayLike) -> FloatArray:
-        """World tip position (3,) of a state (m + 3,)."""
+        """World tip position (3,) of a state (m + 3,); (n, 3) for a batch (n, m + 3),
+        evaluated in Rust (batched SIMD kinematics) with the GIL released."""
     def forward_pose(self, state: ArrayLike) -> FloatArray:
-        """World tip pose, 4×4."""
+        """World tip pose, 4×4; (n, 4, 4) for a batch of states (n, m + 3)."""
     def arm_forward(self, q: ArrayLike) -> FloatArray:
         """Tip position (3,) in the arm's base frame for joints q (m,)."""
     def arm_pose(self, q: ArrayLike) -> FloatArray:
@@ -262,3 +263,19 @@ def track(
     **params: object,
 ) -> Run:
     """A whole run in Rust with the GIL released; equals a loop of Controller.step."""
+
+def track_many(
+    robot: MobileManipulator,
+    trajectories: Trajectory | Sequence[Trajectory],
+    seeds: int | Sequence[int],
+    duration: float = 20.0,
+    solver: str = "baornn",
+    ts: float = 0.01,
+    iterations: int | None = None,
+    preset: str | None = None,
+    state: ArrayLike | None = None,
+    **params: object,
+) -> list[Run]:
+    """`track` for every (trajectory, seed) pair, in parallel in Rust (rayon, GIL released);
+    one of either is paired with every item of the other. Equals the `track` calls one by
+    one, bit for bit (but for `wall_time`)."""

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 use crate::args::{array1, array2, finite, read_vector, value_error};
 use crate::robot::{flat_state, PyMobileManipulator, CAPACITY};
 use crate::solver::{core_error, Solver, SolverConfig};
-use crate::trajectory::PyTrajectory;
+use crate::trajectory::{Path, PyTrajectory};
 
 type State = RobotState<CAPACITY>;
 
@@ -487,63 +487,151 @@ pub fn track(
     state: Option<&Bound<'_, PyAny>>,
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyRun> {
-    let duration = finite("duration", duration)?;
-    if duration < 0.0 {
-        return Err(value_error(
-            "duration",
-            format!("must be >= 0, got {duration}"),
-        ));
-    }
     let zero = 0u64.into_pyobject(py)?.into_any();
-    let config = SolverConfig::from_args(
+    let args = TrackArgs {
+        duration,
         solver,
         ts,
-        seed.unwrap_or(&zero),
         iterations,
         preset,
+        state,
         params,
-    )?;
-    let r = robot.get();
-    let problem = config.problem(&r.inner)?;
-    let initial = initial_state(r, &problem, state)?;
-    let mut engine = config.solver()?;
-    let options = TrackingOptions {
-        duration,
-        settle_time: 0.0,
     };
-    let ticks = options.ticks(config.ts);
-    if ticks > MAX_TICKS {
-        return Err(value_error(
-            "duration",
-            format!(
-                "{duration} s at ts = {} s is {ticks} ticks, over the limit of {MAX_TICKS} \
-                 (the run keeps every tick in memory)",
-                config.ts
-            ),
-        ));
+    let job = TrackJob::new(robot, trajectory, seed.unwrap_or(&zero), &args)?;
+    let done = py.detach(move || job.run());
+    done.into_run(py)
+}
+
+/// The keyword arguments `track` and `track_many` share (all but the seed).
+pub(crate) struct TrackArgs<'a, 'py> {
+    pub(crate) duration: f64,
+    pub(crate) solver: &'a str,
+    pub(crate) ts: f64,
+    pub(crate) iterations: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) preset: Option<&'a str>,
+    pub(crate) state: Option<&'a Bound<'py, PyAny>>,
+    pub(crate) params: Option<&'a Bound<'py, PyDict>>,
+}
+
+/// One checked `track` call: everything the run needs, free of Python objects but the two
+/// it hands back in the `Run`, so that it can run without the GIL (on any thread).
+pub(crate) struct TrackJob {
+    problem: TrackingProblem<CAPACITY>,
+    engine: Solver,
+    config: SolverConfig,
+    initial: State,
+    options: TrackingOptions,
+    ticks: usize,
+    path: Path,
+    dof: usize,
+    robot: Py<PyMobileManipulator>,
+    trajectory: Py<PyTrajectory>,
+}
+
+/// A finished [`TrackJob`]: its records, or the error that stopped it.
+pub(crate) struct TrackDone {
+    job: TrackJob,
+    result: PyResult<Result<baornn_core::TrackingSummary<CAPACITY>, baornn_core::CoreError>>,
+    records: Vec<TickRecord<CAPACITY>>,
+    wall_time: f64,
+}
+
+impl TrackJob {
+    /// Checks the arguments of one run (GIL held).
+    pub(crate) fn new(
+        robot: &Bound<'_, PyMobileManipulator>,
+        trajectory: &Bound<'_, PyTrajectory>,
+        seed: &Bound<'_, PyAny>,
+        args: &TrackArgs<'_, '_>,
+    ) -> PyResult<Self> {
+        let duration = finite("duration", args.duration)?;
+        if duration < 0.0 {
+            return Err(value_error(
+                "duration",
+                format!("must be >= 0, got {duration}"),
+            ));
+        }
+        let config = SolverConfig::from_args(
+            args.solver,
+            args.ts,
+            seed,
+            args.iterations,
+            args.preset,
+            args.params,
+        )?;
+        let r = robot.get();
+        let problem = config.problem(&r.inner)?;
+        let initial = initial_state(r, &problem, args.state)?;
+        let engine = config.solver()?;
+        let options = TrackingOptions {
+            duration,
+            settle_time: 0.0,
+        };
+        let ticks = options.ticks(config.ts);
+        if ticks > MAX_TICKS {
+            return Err(value_error(
+                "duration",
+                format!(
+                    "{duration} s at ts = {} s is {ticks} ticks, over the limit of {MAX_TICKS} \
+                     (the run keeps every tick in memory)",
+                    config.ts
+                ),
+            ));
+        }
+        Ok(Self {
+            problem,
+            engine,
+            config,
+            initial,
+            options,
+            ticks,
+            path: trajectory.get().path.clone(),
+            dof: r.inner.dof(),
+            robot: robot.clone().unbind(),
+            trajectory: trajectory.clone().unbind(),
+        })
     }
-    let path = trajectory.get().path.clone();
-    let (result, records, wall_time) = py.detach(move || {
-        let mut records = Vec::with_capacity(ticks);
+
+    /// Runs the tracking loop (no GIL needed).
+    pub(crate) fn run(mut self) -> TrackDone {
+        let mut records = Vec::with_capacity(self.ticks);
         let start = Instant::now();
-        let result = path.with(|tr| {
-            baornn_core::track(&problem, engine.as_dyn(), tr, &initial, &options, |rec| {
+        let (problem, engine, initial, options) = (
+            &self.problem,
+            &mut self.engine,
+            &self.initial,
+            &self.options,
+        );
+        let result = self.path.with(|tr| {
+            baornn_core::track(problem, engine.as_dyn(), tr, initial, options, |rec| {
                 records.push(*rec)
             })
         });
-        (result, records, start.elapsed().as_secs_f64())
-    });
-    result?.map_err(|e| core_error("state", e))?;
-    Ok(PyRun {
-        records,
-        dof: r.inner.dof(),
-        wall_time,
-        solver: config.kind.name(),
-        ts: config.ts,
-        seed: config.seed,
-        trajectory: trajectory.clone().unbind(),
-        robot: robot.clone().unbind(),
-        params: config.to_dict(py, r.inner.dof())?.unbind(),
-        initial,
-    })
+        TrackDone {
+            result,
+            records,
+            wall_time: start.elapsed().as_secs_f64(),
+            job: self,
+        }
+    }
+}
+
+impl TrackDone {
+    /// The `Run`, or the run's error as a Python exception (GIL held).
+    pub(crate) fn into_run(self, py: Python<'_>) -> PyResult<PyRun> {
+        self.result?.map_err(|e| core_error("state", e))?;
+        let job = self.job;
+        Ok(PyRun {
+            records: self.records,
+            dof: job.dof,
+            wall_time: self.wall_time,
+            solver: job.config.kind.name(),
+            ts: job.config.ts,
+            seed: job.config.seed,
+            params: job.config.to_dict(py, job.dof)?.unbind(),
+            trajectory: job.trajectory,
+            robot: job.robot,
+            initial: job.initial,
+        })
+    }
 }

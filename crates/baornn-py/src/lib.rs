@@ -7,12 +7,15 @@
 use pyo3::prelude::*;
 
 mod args;
+mod batch;
 mod controller;
+mod many;
 mod robot;
 mod solver;
 mod trajectory;
 
 pub use controller::{track, PyController, PyRun, PyStepResult};
+pub use many::track_many;
 pub use robot::{iiwa14, PyDiffDriveCart, PyMobileManipulator, CAPACITY};
 pub use solver::{SOLVERS, SWARM_CAPACITY};
 pub use trajectory::{paper_trajectories, PyTrajectory};
@@ -40,5 +43,6 @@ fn _baornn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(iiwa14, m)?)?;
     m.add_function(wrap_pyfunction!(paper_trajectories, m)?)?;
     m.add_function(wrap_pyfunction!(track, m)?)?;
+    m.add_function(wrap_pyfunction!(track_many, m)?)?;
     Ok(())
 }

@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyString;
 
 use crate::args::{array1, array2, finite, read_vector, type_error, value_error};
+use crate::batch::{forward_many, forward_pose_many, read_states, States};
 use crate::UrdfError;
 
 /// Joint capacity of the Python robot: chains with more movable joints are refused.
@@ -402,24 +403,30 @@ impl PyMobileManipulator {
         }
     }
 
-    /// World tip position F(Θ) (3,) for the state [x, y, psi, q1..qm] (eq. 2).
+    /// World tip position F(Θ) (3,) for the state [x, y, psi, q1..qm] (eq. 2), or (n, 3)
+    /// for a batch of states (n, m + 3), evaluated in Rust with the GIL released.
     fn forward<'py>(
         &self,
         py: Python<'py>,
         state: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let s = self.read_state(state, "state")?;
-        Ok(array1(py, &vec3(self.inner.forward(&s))))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match read_states(self, state, "state")? {
+            States::One(s) => Ok(array1(py, &vec3(self.inner.forward(&s))).into_any()),
+            States::Many(states) => forward_many(py, self, &states),
+        }
     }
 
-    /// World tip pose for a state: a 4×4 homogeneous transform.
+    /// World tip pose for a state: a 4×4 homogeneous transform; (n, 4, 4) for a batch of
+    /// states (n, m + 3), evaluated in Rust with the GIL released.
     fn forward_pose<'py>(
         &self,
         py: Python<'py>,
         state: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let s = self.read_state(state, "state")?;
-        homogeneous(py, self.inner.forward_pose(&s))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match read_states(self, state, "state")? {
+            States::One(s) => Ok(homogeneous(py, self.inner.forward_pose(&s))?.into_any()),
+            States::Many(states) => forward_pose_many(py, self, &states),
+        }
     }
 
     /// Arm tip position f(q) (3,) in the arm's base frame for joint positions q (m,).
