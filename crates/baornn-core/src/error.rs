@@ -31,6 +31,8 @@ pub enum CoreError {
         /// The compile-time capacity.
         capacity: usize,
     },
+    /// A solver made with `unseeded()` (for a `static`) was ticked before `reset`.
+    Unseeded,
     /// An error from the kinematic model.
     Model(ModelError),
 }
@@ -55,6 +57,10 @@ impl fmt::Display for CoreError {
                 )
             }
             CoreError::InvalidParameter { name } => write!(f, "parameter `{name}` is out of range"),
+            CoreError::Unseeded => write!(
+                f,
+                "the solver has not been reset with parameters and a seed"
+            ),
             CoreError::SwarmTooLarge {
                 requested,
                 capacity,

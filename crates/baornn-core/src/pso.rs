@@ -129,7 +129,8 @@ impl PsoParams {
 #[derive(Clone, Debug)]
 pub struct Pso<const N: usize, const S: usize> {
     params: PsoParams,
-    rng: Xoshiro256PlusPlus,
+    /// `None` only in [`Pso::unseeded`], which must be const.
+    rng: Option<Xoshiro256PlusPlus>,
     position: [RobotState<N>; S],
     velocity: [RobotState<N>; S],
     best_position: [RobotState<N>; S],
@@ -148,6 +149,67 @@ pub struct Pso<const N: usize, const S: usize> {
 impl<const N: usize, const S: usize> Pso<N, S> {
     /// A controller with checked `params` (an explicit `swarm_size` must fit in `S`).
     pub fn new(params: PsoParams, seed: u64) -> Result<Self, CoreError> {
+        let mut pso = Self::unseeded();
+        pso.reset(params, seed)?;
+        Ok(pso)
+    }
+
+    /// A controller without parameters or seed, all zero bits, for a `static` or other
+    /// caller-owned memory (it is `const`, so a `static` of it lands in `.bss` and costs no
+    /// flash, and nothing of its size passes through the stack). It refuses to tick
+    /// ([`CoreError::Unseeded`]) until [`reset`](Self::reset).
+    ///
+    /// ```
+    /// use std::sync::Mutex;
+    /// use baornn_core::{Pso, PsoParams};
+    ///
+    /// static PSO: Mutex<Pso<7, 100>> = Mutex::new(Pso::unseeded());
+    /// PSO.lock().unwrap().reset(PsoParams::default(), 42).unwrap();
+    /// ```
+    pub const fn unseeded() -> Self {
+        const ZERO: WheelSpeeds = WheelSpeeds {
+            left: 0.0,
+            right: 0.0,
+        };
+        let state = RobotState {
+            cart: mm_kinematics::CartPose {
+                x: 0.0,
+                y: 0.0,
+                psi: 0.0,
+            },
+            q: [0.0; N],
+        };
+        Self {
+            // Zero bits too; `reset` installs real, checked parameters.
+            params: PsoParams {
+                swarm_size: None,
+                max_iterations: None,
+                inertia_min: 0.0,
+                inertia_max: 0.0,
+                self_weight: 0.0,
+                social_weight: 0.0,
+                min_neighbors_fraction: 0.0,
+                stall_iterations: 0,
+                function_tolerance: 0.0,
+                initial_joint_span: None,
+            },
+            rng: None,
+            position: [state; S],
+            velocity: [state; S],
+            best_position: [state; S],
+            best_value: [0.0; S],
+            best_wheels: [ZERO; S],
+            value: [0.0; S],
+            wheels: [ZERO; S],
+            social: [0; S],
+            order: [0; S],
+        }
+    }
+
+    /// Puts the controller, in place, in the state [`new`](Self::new)`(params, seed)` gives
+    /// (the same ticks follow), without building a second swarm on the stack. On an error
+    /// (bad `params`) nothing changes.
+    pub fn reset(&mut self, params: PsoParams, seed: u64) -> Result<(), CoreError> {
         let params = params.validated()?;
         if let Some(s) = params.swarm_size {
             if s > S {
@@ -157,28 +219,29 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 });
             }
         }
-        Ok(Self {
-            params,
-            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
-            position: [RobotState::default(); S],
-            velocity: [RobotState::default(); S],
-            best_position: [RobotState::default(); S],
-            best_value: [f64::INFINITY; S],
-            best_wheels: [WheelSpeeds::default(); S],
-            value: [f64::INFINITY; S],
-            wheels: [WheelSpeeds::default(); S],
-            social: [0; S],
-            order: core::array::from_fn(|i| i),
-        })
+        self.params = params;
+        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        for states in [
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.best_position,
+        ] {
+            states.fill(RobotState::default());
+        }
+        self.best_value.fill(f64::INFINITY);
+        self.value.fill(f64::INFINITY);
+        self.best_wheels.fill(WheelSpeeds::default());
+        self.wheels.fill(WheelSpeeds::default());
+        self.social.fill(0);
+        for (i, o) in self.order.iter_mut().enumerate() {
+            *o = i;
+        }
+        Ok(())
     }
 
     /// The parameters.
     pub fn params(&self) -> &PsoParams {
         &self.params
-    }
-
-    fn uniform(&mut self) -> f64 {
-        self.rng.random::<f64>()
     }
 }
 
@@ -207,6 +270,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         current: &RobotState<N>,
         target: &Vector3<f64>,
     ) -> Result<TickOutcome<N>, CoreError> {
+        if self.rng.is_none() {
+            return Err(CoreError::Unseeded);
+        }
         check_tick_inputs(problem, current, target)?;
         let dim = problem.dim();
         let n = self.params.swarm_size_for(dim);
@@ -216,6 +282,11 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 capacity: S,
             });
         }
+        // Taken for the tick (put back below; nothing after this point fails): a local the
+        // optimiser can keep in registers.
+        let Some(mut rng) = self.rng.take() else {
+            return Err(CoreError::Unseeded);
+        };
         let max_iterations = self.params.max_iterations_for(dim);
         let set = problem.feasible_set(current);
 
@@ -252,12 +323,12 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             if p > 0 {
                 for i in 0..dim {
                     let (a, b) = (lo.get(i), hi.get(i));
-                    x.set(i, a + (b - a) * self.uniform());
+                    x.set(i, a + (b - a) * rng.random::<f64>());
                 }
             }
             for i in 0..dim {
                 let range = hi.get(i) - lo.get(i);
-                v.set(i, range * (2.0 * self.uniform() - 1.0));
+                v.set(i, range * (2.0 * rng.random::<f64>() - 1.0));
             }
             let wheels = set.project(&mut x);
             self.position[p] = x;
@@ -301,7 +372,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 } else {
                     let mut nb = p;
                     for j in 0..neighbors - 1 {
-                        let r = self.rng.random_range(j..n - 1);
+                        let r = rng.random_range(j..n - 1);
                         self.order.swap(j, r);
                         // `order[..n - 1]` permutes 0..n-1 without p: skip over p.
                         let mut other = self.order[j];
@@ -329,8 +400,8 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 // of an entry the box cut is zeroed; P_Ω then makes the particle reachable.
                 let mut update =
                     |x: &mut f64, v: &mut f64, own: f64, social: f64, lo: f64, hi: f64| {
-                        let u1 = self.rng.random::<f64>();
-                        let u2 = self.rng.random::<f64>();
+                        let u1 = rng.random::<f64>();
+                        let u2 = rng.random::<f64>();
                         *v =
                             inertia * *v + c_self * u1 * (own - *x) + c_social * u2 * (social - *x);
                         let moved = *x + *v;
@@ -423,6 +494,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             }
         }
 
+        self.rng = Some(rng);
         Ok(TickOutcome {
             state: self.best_position[i_best],
             objective: g_best,
@@ -444,7 +516,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
     }
 
     fn reseed(&mut self, seed: u64) {
-        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
     }
 
     fn name(&self) -> &'static str {
@@ -503,5 +575,84 @@ mod tests {
             }
         }
         assert_eq!(ticks, 270);
+    }
+
+    fn run(pso: &mut Pso<7, 100>, problem: &TrackingProblem<7>, ticks: usize) -> [u64; 2] {
+        let mut s = problem.robot().home();
+        let mut digest = [0u64; 2];
+        for k in 1..=ticks {
+            let out = pso
+                .tick(problem, &s, &Circle::paper().position(k as f64 * 0.01))
+                .unwrap();
+            digest[0] = digest[0].rotate_left(7) ^ out.objective.to_bits();
+            digest[1] = digest[1].rotate_left(7) ^ out.state.q[3].to_bits();
+            s = out.state;
+        }
+        digest
+    }
+
+    #[test]
+    fn reset_in_place_equals_new_and_unseeded_refuses_to_tick() {
+        let problem = TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap();
+        let params = PsoParams {
+            max_iterations: Some(15),
+            ..PsoParams::default()
+        };
+        let fresh = run(&mut Pso::new(params, 5).unwrap(), &problem, 6);
+
+        // Used with other parameters and seed, then reset: the same ticks as new.
+        let mut reused = Pso::<7, 100>::new(PsoParams::default(), 99).unwrap();
+        run(&mut reused, &problem, 3);
+        reused.reset(params, 5).unwrap();
+        assert_eq!(run(&mut reused, &problem, 6), fresh);
+
+        // A failed reset changes nothing.
+        let mut kept = Pso::<7, 100>::new(params, 5).unwrap();
+        let bad = PsoParams {
+            inertia_min: f64::NAN,
+            ..params
+        };
+        let err = kept.reset(bad, 1).unwrap_err();
+        assert_eq!(
+            err,
+            CoreError::InvalidParameter {
+                name: "inertia_min"
+            }
+        );
+        let too_big = PsoParams {
+            swarm_size: Some(101),
+            ..params
+        };
+        assert!(matches!(
+            kept.reset(too_big, 1),
+            Err(CoreError::SwarmTooLarge { .. })
+        ));
+        assert_eq!(run(&mut kept, &problem, 6), fresh);
+
+        // Unseeded: an error, not a panic, and reset makes it the same controller.
+        let mut slot = Pso::<7, 100>::unseeded();
+        let home = problem.robot().home();
+        let target = Circle::paper().position(0.01);
+        assert_eq!(
+            slot.tick(&problem, &home, &target),
+            Err(CoreError::Unseeded)
+        );
+        slot.reset(params, 5).unwrap();
+        assert_eq!(run(&mut slot, &problem, 6), fresh);
+    }
+
+    /// The `static` use the docs promise: a const `unseeded()` behind a lock, reset in place.
+    #[test]
+    fn a_static_controller_is_reset_and_ticked_in_place() {
+        static PSO: std::sync::Mutex<Pso<7, 100>> = std::sync::Mutex::new(Pso::unseeded());
+        let problem = TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap();
+        let params = PsoParams {
+            max_iterations: Some(15),
+            ..PsoParams::default()
+        };
+        let mut pso = PSO.lock().unwrap();
+        pso.reset(params, 5).unwrap();
+        let fresh = run(&mut Pso::new(params, 5).unwrap(), &problem, 6);
+        assert_eq!(run(&mut pso, &problem, 6), fresh);
     }
 }
