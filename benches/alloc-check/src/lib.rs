@@ -1,10 +1,15 @@
 //! A global allocator that counts, per thread, the allocations made through it: the
 //! zero-allocation test (`tests/zero_alloc.rs`) installs it with `#[global_allocator]`.
 //!
+//! [`stack::peak_stack`] measures a closure's peak stack use by stack painting, for the
+//! stack-budget test (`tests/stack_budget.rs`).
+//!
 //! Counting per thread lets the test harness run other tests, and print, on other threads
 //! without touching the count of the thread under test.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+
+pub mod stack;
 use std::cell::Cell;
 
 thread_local! {

@@ -1,0 +1,116 @@
+//! The embedded budget (issue 9 §4): the peak stack of one tick of each solver, measured by
+//! stack painting (`baornn_alloc_check::stack`), and the size of each solver's state.
+//! Run `cargo test -p baornn-alloc-check --test stack_budget -- --nocapture` for the table.
+//!
+//! The bounds asserted are the budget an embedded port may plan for: about twice what was
+//! measured (x86-64, this crate's opt-level 2), so that a change that doubles a tick's
+//! stack fails here.
+
+use std::hint::black_box;
+use std::mem::size_of;
+
+use baornn_alloc_check::stack::peak_stack;
+use baornn_core::mm_kinematics::Width;
+use baornn_core::prelude::*;
+use nalgebra::Vector3;
+
+/// Stack budget per tick of any solver, bytes.
+const TICK_BUDGET: usize = 16 * 1024;
+
+#[test]
+fn the_painter_measures_a_known_frame() {
+    let (_, empty) = peak_stack(|| black_box(0));
+    let (_, used) = peak_stack(|| {
+        let mut a = [1u8; 20_000];
+        black_box(&mut a);
+        a[7]
+    });
+    eprintln!("painter: empty closure {empty} B, 20 000-byte array {used} B");
+    assert!(empty < 512, "{empty}");
+    assert!((20_000..21_000).contains(&used), "{used}");
+}
+
+fn circle_tick_inputs(problem: &TrackingProblem<7>) -> (RobotState<7>, Vector3<f64>) {
+    // A state along the run (2 s of BAORNN from home), where the solvers do real work.
+    let mut baornn = Baornn::new(BaornnParams::paper(), 7).unwrap();
+    let circle = Circle::paper();
+    let mut state = problem.robot().home();
+    for k in 1..=200 {
+        let target = circle.position(k as f64 * problem.ts());
+        state = baornn.tick(problem, &state, &target).unwrap().state;
+    }
+    (state, circle.position(2.01))
+}
+
+#[test]
+fn one_tick_of_each_solver_fits_the_stack_budget() {
+    let problem = TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap();
+    let (state, target) = circle_tick_inputs(&problem);
+
+    let mut baornn = Baornn::<7>::new(BaornnParams::paper(), 1).unwrap();
+    // The swarm lives on the heap here so that its 100 kB are not on the measured stack
+    // (on a target: a `static` of `Pso::unseeded()`, reset in place).
+    let mut pso = Box::new(Pso::<7, 100>::unseeded());
+    pso.reset(PsoParams::default(), 1).unwrap();
+    let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
+    let states = vec![state; 100];
+    let mut tips = vec![Vector3::zeros(); 100];
+    let mut values = vec![0.0; 100];
+
+    let mut rows = Vec::new();
+    let (_, s) = peak_stack(|| baornn.tick(&problem, &state, &target).unwrap().objective);
+    rows.push(("BAORNN tick (paper preset)", s));
+    let (out, s) = peak_stack(|| pso.tick(&problem, &state, &target).unwrap());
+    assert!(out.evaluations >= 100);
+    rows.push(("PSO<7, 100> tick (MATLAB defaults)", s));
+    let (_, s) = peak_stack(|| dls.tick(&problem, &state, &target).unwrap().objective);
+    rows.push(("DLS tick", s));
+    let (_, s) = peak_stack(|| problem.robot().forward(black_box(&state)).x);
+    rows.push(("forward (one state)", s));
+    let (_, s) = peak_stack(|| {
+        problem
+            .robot()
+            .forward_batch(black_box(&states[..64]), &mut tips[..64])
+            .unwrap()
+    });
+    rows.push(("forward_batch (64 states)", s));
+    let (_, s) = peak_stack(|| problem.objective_batch(&target, black_box(&states), &mut values));
+    rows.push(("objective_batch (100 states)", s));
+
+    eprintln!(
+        "peak stack (bytes below the caller), batch width {:?}:",
+        Width::detect()
+    );
+    for (name, bytes) in &rows {
+        eprintln!("  {name:<36} {bytes:>6}");
+    }
+    for (name, bytes) in rows {
+        assert!(bytes > 0, "{name}: nothing measured");
+        assert!(
+            bytes <= TICK_BUDGET,
+            "{name}: {bytes} B over the {TICK_BUDGET} B budget"
+        );
+    }
+}
+
+#[test]
+fn solver_state_sizes() {
+    let sizes = [
+        ("Baornn<7>", size_of::<Baornn<7>>()),
+        ("Pso<7, 100>", size_of::<Pso<7, 100>>()),
+        ("Dls<7>", size_of::<Dls<7>>()),
+        ("TrackingProblem<7>", size_of::<TrackingProblem<7>>()),
+        ("RobotState<7>", size_of::<RobotState<7>>()),
+    ];
+    eprintln!("size_of:");
+    for (name, bytes) in sizes {
+        eprintln!("  {name:<20} {bytes:>7}");
+    }
+    // The swarm's arrays dominate PSO: three state arrays of S particles (positions,
+    // velocities, personal bests) plus per-particle values, wheel speeds and indices.
+    let per_particle = 3 * size_of::<RobotState<7>>() + 2 * 8 + 2 * 16 + 2 * 8;
+    assert!(size_of::<Pso<7, 100>>() >= 100 * per_particle);
+    assert!(size_of::<Pso<7, 100>>() < 100 * per_particle + 1024);
+    assert!(size_of::<Baornn<7>>() <= 256);
+    assert!(size_of::<Dls<7>>() <= 128);
+}
