@@ -40,4 +40,20 @@ if [ -n "$extra" ]; then
     echo "$extra" >&2
     exit 1
 fi
+# The batched kinematics must be linked too (the dispatch reaches every width's kernel).
+# (`grep -q` on a saved listing: on a pipe it would end nm with SIGPIPE under pipefail.)
+symbols="$(nm -C "$bin")"
+if ! grep -q 'pulp::x86::v4::V4::vectorize' <<<"$symbols"; then
+    echo "no-std check FAILED: the batched (AVX-512) kinematics are not in $bin" >&2
+    exit 1
+fi
+# A `static` of the const `Pso::unseeded()` is all zero bits: it must sit in .bss (no flash).
+slot="$(grep ' no_std_check::PSO_SLOT$' <<<"$symbols" || true)"
+if [ -n "$slot" ] && ! echo "$slot" | grep -q ' [bB] '; then
+    echo "no-std check FAILED: the static PSO slot is not in .bss: $slot" >&2
+    exit 1
+fi
+if command -v size >/dev/null; then
+    size -A "$bin" | grep -E '^(section|\.text|\.rodata|\.data|\.bss) '
+fi
 echo "no-std check passed: $bin links with neither std nor alloc"

@@ -13,7 +13,8 @@
 use core::hint::black_box;
 use core::panic::PanicInfo;
 
-use mm_kinematics::{iiwa14, CartPose, RobotState, WheelSpeeds};
+use mm_kinematics::{iiwa14, CartPose, RobotState, WheelSpeeds, Width};
+use nalgebra::Vector3;
 
 /// Forward kinematics of the built-in robot and one cart tick, on inputs the optimiser cannot
 /// see through.
@@ -32,7 +33,20 @@ fn exercise() -> f64 {
     let back = robot
         .cart()
         .wheel_speeds_between(CartPose::default(), pose, 0.01);
-    tip.x + tip.y + tip.z + pose.x + back.left
+    // The batched kinematics at every width this CPU offers (the dispatch links all three).
+    let mut batch = [state; 5];
+    batch[3].q[2] = black_box(0.7);
+    let mut tips = [Vector3::zeros(); 5];
+    let mut total = 0.0;
+    for width in Width::ALL {
+        if robot.forward_batch_at(width, &batch, &mut tips).is_ok() {
+            total += tips[3].x;
+        }
+    }
+    if robot.forward_batch(&batch, &mut tips).is_ok() {
+        total += tips[4].y;
+    }
+    tip.x + tip.y + tip.z + pose.x + back.left + total
 }
 
 /// One tick of each solver on the paper's circle, from home.
@@ -59,6 +73,14 @@ fn solvers() -> f64 {
     }
     total
 }
+
+/// A PSO controller as an embedded target would hold it: a writable `static` of the const
+/// `Pso::unseeded()`, all zero bits, so it lands in `.bss` (RAM, no flash image); the
+/// script checks its section. A target reaches it through a critical-section mutex (or a
+/// `singleton!`) and calls `reset`; defining it needs no `unsafe`, and it is never used here.
+#[cfg(feature = "solvers")]
+#[used]
+static mut PSO_SLOT: baornn_core::Pso<7, 100> = baornn_core::Pso::unseeded();
 
 #[cfg(not(feature = "solvers"))]
 fn solvers() -> f64 {
