@@ -177,8 +177,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     // Same budget, checked once outside the timing.
     let out = ours.tick(&problem, &current, &target).unwrap();
     assert_eq!(out.iterations, ITERATIONS, "ours runs every iteration");
-    let (g_argmin, evals_argmin) =
-        argmin_tick(&problem, &current, &target, &bounds, SEED, false);
+    let (g_argmin, evals_argmin) = argmin_tick(&problem, &current, &target, &bounds, SEED, false);
     let (g_bulk, evals_bulk) = argmin_tick(&problem, &current, &target, &bounds, SEED, true);
     assert_eq!(
         (g_bulk.to_bits(), evals_bulk),
