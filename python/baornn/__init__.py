@@ -44,6 +44,7 @@ from ._baornn import (
     iiwa14_collision_shapes,
     paper_trajectories,
     track,
+    track_many,
 )
 from .sweeps import RunRecord, sweep
 
@@ -79,4 +80,5 @@ __all__ = [
     "paper_trajectories",
     "sweep",
     "track",
+    "track_many",
 ]

@@ -19,7 +19,9 @@ use mm_kinematics::collision::{
 };
 use mm_kinematics::{
     iiwa14, iiwa14_chain, Base, CartPose, MobileManipulator, OmniBase, RigidTransform, RobotState,
+    Width,
 };
+use nalgebra::Vector3;
 
 /// Forward kinematics of the built-in robot and one tick of every base kind, on inputs the
 /// optimiser cannot see through.
@@ -44,13 +46,30 @@ fn exercise() -> f64 {
         let back = r.base().command_between(CartPose::default(), pose, 0.01);
         total += pose.x + back.values().0[0] + r.forward(&state).z;
     }
-    total + collision(&robot, &state)
+    total + collision(&robot, &state) + batch(&robot, &state)
+}
+
+/// The batched kinematics at every width this CPU offers (the dispatch links all three).
+fn batch(robot: &MobileManipulator<7>, state: &RobotState<7>) -> f64 {
+    let mut batch = [*state; 5];
+    batch[3].q[2] = black_box(0.7);
+    let mut tips = [Vector3::zeros(); 5];
+    let mut total = 0.0;
+    for width in Width::ALL {
+        if robot.forward_batch_at(width, &batch, &mut tips).is_ok() {
+            total += tips[3].x;
+        }
+    }
+    if robot.forward_batch(&batch, &mut tips).is_ok() {
+        total += tips[4].y;
+    }
+    total
 }
 
 /// The clearance of the built-in collision model against one obstacle of each kind, held in
 /// caller-owned storage.
 fn collision(robot: &mm_kinematics::MobileManipulator<7>, state: &RobotState<7>) -> f64 {
-    use nalgebra::{Matrix3, Vector3};
+    use nalgebra::Matrix3;
     let model = iiwa14_collision_model::<8>();
     let mut obstacles = ObstacleSet::<4>::new();
     let v = |x: f64, y: f64, z: f64| black_box(Vector3::new(x, y, z));
@@ -99,6 +118,14 @@ fn solvers() -> f64 {
     }
     total
 }
+
+/// A PSO controller as an embedded target would hold it: a writable `static` of the const
+/// `Pso::unseeded()`, all zero bits, so it lands in `.bss` (RAM, no flash image); the
+/// script checks its section. A target reaches it through a critical-section mutex (or a
+/// `singleton!`) and calls `reset`; defining it needs no `unsafe`, and it is never used here.
+#[cfg(feature = "solvers")]
+#[used]
+static mut PSO_SLOT: baornn_core::Pso<7, 100> = baornn_core::Pso::unseeded();
 
 #[cfg(not(feature = "solvers"))]
 fn solvers() -> f64 {

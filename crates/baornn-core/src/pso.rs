@@ -129,13 +129,14 @@ impl PsoParams {
 #[derive(Clone, Debug)]
 pub struct Pso<const N: usize, const S: usize> {
     params: PsoParams,
-    rng: Xoshiro256PlusPlus,
+    /// `None` only in [`Pso::unseeded`], which must be const.
+    rng: Option<Xoshiro256PlusPlus>,
     position: [RobotState<N>; S],
     velocity: [RobotState<N>; S],
     best_position: [RobotState<N>; S],
     best_value: [f64; S],
     best_wheels: [BaseCommand; S],
-    /// This iteration's objective and wheel speeds per particle: personal bests are updated
+    /// This iteration's objective and base command per particle: personal bests are updated
     /// only after every particle has moved, as in MATLAB's synchronous swarm.
     value: [f64; S],
     wheels: [BaseCommand; S],
@@ -148,6 +149,64 @@ pub struct Pso<const N: usize, const S: usize> {
 impl<const N: usize, const S: usize> Pso<N, S> {
     /// A controller with checked `params` (an explicit `swarm_size` must fit in `S`).
     pub fn new(params: PsoParams, seed: u64) -> Result<Self, CoreError> {
+        let mut pso = Self::unseeded();
+        pso.reset(params, seed)?;
+        Ok(pso)
+    }
+
+    /// A controller without parameters or seed, all zero bits, for a `static` or other
+    /// caller-owned memory (it is `const`, so a `static` of it lands in `.bss` and costs no
+    /// flash, and nothing of its size passes through the stack). It refuses to tick
+    /// ([`CoreError::Unseeded`]) until [`reset`](Self::reset).
+    ///
+    /// ```
+    /// use std::sync::Mutex;
+    /// use baornn_core::{Pso, PsoParams};
+    ///
+    /// static PSO: Mutex<Pso<7, 100>> = Mutex::new(Pso::unseeded());
+    /// PSO.lock().unwrap().reset(PsoParams::default(), 42).unwrap();
+    /// ```
+    pub const fn unseeded() -> Self {
+        const ZERO: BaseCommand = BaseCommand::None;
+        let state = RobotState {
+            cart: mm_kinematics::CartPose {
+                x: 0.0,
+                y: 0.0,
+                psi: 0.0,
+            },
+            q: [0.0; N],
+        };
+        Self {
+            // Zero bits too; `reset` installs real, checked parameters.
+            params: PsoParams {
+                swarm_size: None,
+                max_iterations: None,
+                inertia_min: 0.0,
+                inertia_max: 0.0,
+                self_weight: 0.0,
+                social_weight: 0.0,
+                min_neighbors_fraction: 0.0,
+                stall_iterations: 0,
+                function_tolerance: 0.0,
+                initial_joint_span: None,
+            },
+            rng: None,
+            position: [state; S],
+            velocity: [state; S],
+            best_position: [state; S],
+            best_value: [0.0; S],
+            best_wheels: [ZERO; S],
+            value: [0.0; S],
+            wheels: [ZERO; S],
+            social: [0; S],
+            order: [0; S],
+        }
+    }
+
+    /// Puts the controller, in place, in the state [`new`](Self::new)`(params, seed)` gives
+    /// (the same ticks follow), without building a second swarm on the stack. On an error
+    /// (bad `params`) nothing changes.
+    pub fn reset(&mut self, params: PsoParams, seed: u64) -> Result<(), CoreError> {
         let params = params.validated()?;
         if let Some(s) = params.swarm_size {
             if s > S {
@@ -157,38 +216,60 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 });
             }
         }
-        Ok(Self {
-            params,
-            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
-            position: [RobotState::default(); S],
-            velocity: [RobotState::default(); S],
-            best_position: [RobotState::default(); S],
-            best_value: [f64::INFINITY; S],
-            best_wheels: [BaseCommand::None; S],
-            value: [f64::INFINITY; S],
-            wheels: [BaseCommand::None; S],
-            social: [0; S],
-            order: core::array::from_fn(|i| i),
-        })
+        self.params = params;
+        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        for states in [
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.best_position,
+        ] {
+            states.fill(RobotState::default());
+        }
+        self.best_value.fill(f64::INFINITY);
+        self.value.fill(f64::INFINITY);
+        self.best_wheels.fill(BaseCommand::None);
+        self.wheels.fill(BaseCommand::None);
+        self.social.fill(0);
+        for (i, o) in self.order.iter_mut().enumerate() {
+            *o = i;
+        }
+        Ok(())
     }
 
     /// The parameters.
     pub fn params(&self) -> &PsoParams {
         &self.params
     }
-
-    fn uniform(&mut self) -> f64 {
-        self.rng.random::<f64>()
-    }
 }
 
-impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
-    fn tick(
+impl<const N: usize, const S: usize> Pso<N, S> {
+    /// The objective of particles `..n` into `self.value`: through the batched kinematics, or
+    /// (`BATCH = false`, the tests' reference) one state at a time. Both give the same bits.
+    fn evaluate<const BATCH: bool>(
+        &mut self,
+        problem: &TrackingProblem<N>,
+        target: &Vector3<f64>,
+        n: usize,
+    ) {
+        if BATCH {
+            problem.objective_batch(target, &self.position[..n], &mut self.value[..n]);
+        } else {
+            for (v, x) in self.value[..n].iter_mut().zip(&self.position[..n]) {
+                *v = problem.objective(target, x);
+            }
+        }
+    }
+
+    /// One tick; the swarm is moved (and projected) as a whole, then evaluated in one batch.
+    fn tick_with<const BATCH: bool>(
         &mut self,
         problem: &TrackingProblem<N>,
         current: &RobotState<N>,
         target: &Vector3<f64>,
     ) -> Result<TickOutcome<N>, CoreError> {
+        if self.rng.is_none() {
+            return Err(CoreError::Unseeded);
+        }
         check_tick_inputs(problem, current, target)?;
         let dim = problem.dim();
         let n = self.params.swarm_size_for(dim);
@@ -198,6 +279,11 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 capacity: S,
             });
         }
+        // Taken for the tick (put back below; nothing after this point fails): a local the
+        // optimiser can keep in registers.
+        let Some(mut rng) = self.rng.take() else {
+            return Err(CoreError::Unseeded);
+        };
         let max_iterations = self.params.max_iterations_for(dim);
         let set = problem.feasible_set(current);
 
@@ -234,25 +320,26 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             if p > 0 {
                 for i in 0..dim {
                     let (a, b) = (lo.get(i), hi.get(i));
-                    x.set(i, a + (b - a) * self.uniform());
+                    x.set(i, a + (b - a) * rng.random::<f64>());
                 }
             }
             for i in 0..dim {
                 let range = hi.get(i) - lo.get(i);
-                v.set(i, range * (2.0 * self.uniform() - 1.0));
+                v.set(i, range * (2.0 * rng.random::<f64>() - 1.0));
             }
             let wheels = set.project(&mut x);
-            let g = problem.objective(target, &x);
-            evaluations += 1;
             self.position[p] = x;
             self.velocity[p] = v;
             self.best_position[p] = x;
-            self.best_value[p] = g;
             self.best_wheels[p] = wheels;
-            // Particle 0 is the current state, reached with the base at rest.
-            if p == 0 {
-                self.best_wheels[p] = problem.robot().base().rest();
-            }
+        }
+        // Particle 0 is the current state, reached with the base at rest.
+        self.best_wheels[0] = problem.robot().base().rest();
+        self.evaluate::<BATCH>(problem, target, n);
+        evaluations += n as u32;
+        for p in 0..n {
+            let g = self.value[p];
+            self.best_value[p] = g;
             if g < g_best {
                 g_best = g;
                 i_best = p;
@@ -282,7 +369,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 } else {
                     let mut nb = p;
                     for j in 0..neighbors - 1 {
-                        let r = self.rng.random_range(j..n - 1);
+                        let r = rng.random_range(j..n - 1);
                         self.order.swap(j, r);
                         // `order[..n - 1]` permutes 0..n-1 without p: skip over p.
                         let mut other = self.order[j];
@@ -310,8 +397,8 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 // of an entry the box cut is zeroed; P_Ω then makes the particle reachable.
                 let mut update =
                     |x: &mut f64, v: &mut f64, own: f64, social: f64, lo: f64, hi: f64| {
-                        let u1 = self.rng.random::<f64>();
-                        let u2 = self.rng.random::<f64>();
+                        let u1 = rng.random::<f64>();
+                        let u2 = rng.random::<f64>();
                         *v =
                             inertia * *v + c_self * u1 * (own - *x) + c_social * u2 * (social - *x);
                         let moved = *x + *v;
@@ -354,13 +441,12 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 {
                     update(xq, vq, *oq, *sq, *lq, *hq);
                 }
-                let wheels = set.project(&mut x);
-                self.value[p] = problem.objective(target, &x);
-                self.wheels[p] = wheels;
-                evaluations += 1;
+                self.wheels[p] = set.project(&mut x);
                 self.position[p] = x;
                 self.velocity[p] = v;
             }
+            self.evaluate::<BATCH>(problem, target, n);
+            evaluations += n as u32;
             for p in 0..n {
                 if self.value[p] < self.best_value[p] {
                     self.best_value[p] = self.value[p];
@@ -405,6 +491,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             }
         }
 
+        self.rng = Some(rng);
         Ok(TickOutcome {
             state: self.best_position[i_best],
             objective: g_best,
@@ -413,12 +500,157 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             base_command: self.best_wheels[i_best],
         })
     }
+}
+
+impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
+    fn tick(
+        &mut self,
+        problem: &TrackingProblem<N>,
+        current: &RobotState<N>,
+        target: &Vector3<f64>,
+    ) -> Result<TickOutcome<N>, CoreError> {
+        self.tick_with::<true>(problem, current, target)
+    }
 
     fn reseed(&mut self, seed: u64) {
-        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
     }
 
     fn name(&self) -> &'static str {
         "pso"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use mm_kinematics::iiwa14;
+
+    use super::*;
+    use crate::trajectory::{Circle, Rectangle, Rhodonea, Trajectory};
+
+    /// The swarm evaluated in one batch gives the same ticks, bit for bit, as the same swarm
+    /// evaluated one particle at a time (the pre-batch code path): 15 chained ticks per run,
+    /// three paths, both constraint sets, three seeds each, every field of every outcome.
+    #[test]
+    fn batched_evaluation_equals_single_state_evaluation_bit_for_bit() {
+        let paths: [&dyn Trajectory; 3] =
+            [&Circle::paper(), &Rectangle::paper(), &Rhodonea::paper()];
+        let problems = [
+            TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap(),
+            TrackingProblem::new(iiwa14::<7>(), 0.01).unwrap(),
+        ];
+        let mut ticks = 0;
+        for (k, path) in paths.iter().enumerate() {
+            for problem in &problems {
+                for seed in 0..3 {
+                    let seed = seed + 10 * k as u64;
+                    let mut batch = Pso::<7, 100>::new(PsoParams::default(), seed).unwrap();
+                    let mut single = batch.clone();
+                    let (mut a, mut b) = (problem.robot().home(), problem.robot().home());
+                    for step in 1..=15 {
+                        let target = path.position(step as f64 * 0.01);
+                        let oa = batch.tick_with::<true>(problem, &a, &target).unwrap();
+                        let ob = single.tick_with::<false>(problem, &b, &target).unwrap();
+                        // `==` on f64 would let -0.0 equal 0.0: compare the bits.
+                        let bits = |o: &TickOutcome<7>| {
+                            let mut v = [0u64; 14];
+                            for (i, x) in v.iter_mut().enumerate().take(10) {
+                                *x = o.state.get(i).to_bits();
+                            }
+                            v[10] = o.objective.to_bits();
+                            let (c, _) = o.base_command.values();
+                            v[11] = c[0].to_bits();
+                            v[12] = c[1].to_bits();
+                            v[13] = (u64::from(o.evaluations) << 32) | u64::from(o.iterations);
+                            v
+                        };
+                        assert_eq!(bits(&oa), bits(&ob), "path {k} seed {seed} tick {step}");
+                        assert!(oa.iterations > 0);
+                        (a, b) = (oa.state, ob.state);
+                        ticks += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(ticks, 270);
+    }
+
+    fn run(pso: &mut Pso<7, 100>, problem: &TrackingProblem<7>, ticks: usize) -> [u64; 2] {
+        let mut s = problem.robot().home();
+        let mut digest = [0u64; 2];
+        for k in 1..=ticks {
+            let out = pso
+                .tick(problem, &s, &Circle::paper().position(k as f64 * 0.01))
+                .unwrap();
+            digest[0] = digest[0].rotate_left(7) ^ out.objective.to_bits();
+            digest[1] = digest[1].rotate_left(7) ^ out.state.q[3].to_bits();
+            s = out.state;
+        }
+        digest
+    }
+
+    #[test]
+    fn reset_in_place_equals_new_and_unseeded_refuses_to_tick() {
+        let problem = TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap();
+        let params = PsoParams {
+            max_iterations: Some(15),
+            ..PsoParams::default()
+        };
+        let fresh = run(&mut Pso::new(params, 5).unwrap(), &problem, 6);
+
+        // Used with other parameters and seed, then reset: the same ticks as new.
+        let mut reused = Pso::<7, 100>::new(PsoParams::default(), 99).unwrap();
+        run(&mut reused, &problem, 3);
+        reused.reset(params, 5).unwrap();
+        assert_eq!(run(&mut reused, &problem, 6), fresh);
+
+        // A failed reset changes nothing.
+        let mut kept = Pso::<7, 100>::new(params, 5).unwrap();
+        let bad = PsoParams {
+            inertia_min: f64::NAN,
+            ..params
+        };
+        let err = kept.reset(bad, 1).unwrap_err();
+        assert_eq!(
+            err,
+            CoreError::InvalidParameter {
+                name: "inertia_min"
+            }
+        );
+        let too_big = PsoParams {
+            swarm_size: Some(101),
+            ..params
+        };
+        assert!(matches!(
+            kept.reset(too_big, 1),
+            Err(CoreError::SwarmTooLarge { .. })
+        ));
+        assert_eq!(run(&mut kept, &problem, 6), fresh);
+
+        // Unseeded: an error, not a panic, and reset makes it the same controller.
+        let mut slot = Pso::<7, 100>::unseeded();
+        let home = problem.robot().home();
+        let target = Circle::paper().position(0.01);
+        assert_eq!(
+            slot.tick(&problem, &home, &target),
+            Err(CoreError::Unseeded)
+        );
+        slot.reset(params, 5).unwrap();
+        assert_eq!(run(&mut slot, &problem, 6), fresh);
+    }
+
+    /// The `static` use the docs promise: a const `unseeded()` behind a lock, reset in place.
+    #[test]
+    fn a_static_controller_is_reset_and_ticked_in_place() {
+        static PSO: std::sync::Mutex<Pso<7, 100>> = std::sync::Mutex::new(Pso::unseeded());
+        let problem = TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap();
+        let params = PsoParams {
+            max_iterations: Some(15),
+            ..PsoParams::default()
+        };
+        let mut pso = PSO.lock().unwrap();
+        pso.reset(params, 5).unwrap();
+        let fresh = run(&mut Pso::new(params, 5).unwrap(), &problem, 6);
+        assert_eq!(run(&mut pso, &problem, 6), fresh);
     }
 }

@@ -8,7 +8,9 @@ use pyo3::prelude::*;
 
 mod args;
 mod base;
+mod batch;
 mod controller;
+mod many;
 mod obstacles;
 mod robot;
 mod solver;
@@ -16,6 +18,7 @@ mod trajectory;
 
 pub use base::{PyFixedBase, PyMecanumWheels, PyOmniBase};
 pub use controller::{track, PyController, PyRun, PyStepResult};
+pub use many::track_many;
 pub use obstacles::{clearance, iiwa14_collision_shapes, PyBox, PyCapsule, PyHalfSpace, PySphere};
 pub use robot::{iiwa14, PyDiffDriveCart, PyMobileManipulator, CAPACITY, STATE_TOLERANCE};
 pub use solver::{SOLVERS, SWARM_CAPACITY};
@@ -54,5 +57,6 @@ fn _baornn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyHalfSpace>()?;
     m.add_function(wrap_pyfunction!(clearance, m)?)?;
     m.add_function(wrap_pyfunction!(iiwa14_collision_shapes, m)?)?;
+    m.add_function(wrap_pyfunction!(track_many, m)?)?;
     Ok(())
 }

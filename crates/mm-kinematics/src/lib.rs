@@ -27,6 +27,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod base;
+pub mod batch;
 pub mod cart;
 pub mod chain;
 pub mod collision;
@@ -39,6 +40,7 @@ pub mod robot;
 pub mod urdf;
 
 pub use base::{Base, BaseCommand, BodyVelocity, MecanumWheels, OmniBase};
+pub use batch::{BatchError, Width};
 pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, WheelSpeeds};
 pub use chain::{ChainBuilder, SerialChain};
 pub use collision::{GeometryError, Obstacle};
