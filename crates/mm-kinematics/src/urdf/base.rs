@@ -287,9 +287,10 @@ fn lateral_wheels<'d>(
     Ok(wheels)
 }
 
-fn names(wheels: &[Wheel<'_>]) -> String {
+/// The wheels' joint names, quoted, for messages.
+fn names<'a, 'd: 'a>(wheels: impl IntoIterator<Item = &'a Wheel<'d>>) -> String {
     let names: Vec<String> = wheels
-        .iter()
+        .into_iter()
         .map(|w| format!("\"{}\"", w.joint.name))
         .collect();
     names.join(", ")
@@ -430,17 +431,9 @@ fn wheel_radius(
         format!(
             "wheel links of {} have no cylinder or sphere, and the wheel axis is {height} m \
              above the base link; pass wheel_radius=",
-            names_of(wheels)
+            names(wheels.iter().copied())
         ),
     ))
-}
-
-fn names_of(wheels: &[&Wheel<'_>]) -> String {
-    let names: Vec<String> = wheels
-        .iter()
-        .map(|w| format!("\"{}\"", w.joint.name))
-        .collect();
-    names.join(", ")
 }
 
 /// The lowest finite positive `<limit velocity>` of the wheels, or the option.
@@ -461,7 +454,7 @@ fn wheel_speed(base: &'static str, wheels: &[&Wheel<'_>], given: Option<f64>) ->
             "wheel-speed limit",
             format!(
                 "wheel joints {} have no positive <limit velocity>; pass max_wheel_speed=",
-                names_of(wheels)
+                names(wheels.iter().copied())
             ),
         ))
     }
