@@ -116,7 +116,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     let mut ours = Pso::<7, SWARM_CAPACITY>::new(params, SEED).unwrap();
 
     // Same budget, checked once outside the timing.
-    let out = ours.tick(&problem, &current, &target).unwrap();
+    let out = ours.tick(&problem, &current, &target.into()).unwrap();
     assert_eq!(out.iterations, ITERATIONS, "ours runs every iteration");
     let (g_argmin, evals_argmin) = argmin_tick(&problem, &current, &target, &bounds, SEED);
     eprintln!(
@@ -133,7 +133,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     let mut group = c.benchmark_group("pso");
     group.sample_size(20);
     group.bench_function("ours_same_budget", |b| {
-        b.iter(|| ours.tick(&problem, &current, &target).unwrap())
+        b.iter(|| ours.tick(&problem, &current, &target.into()).unwrap())
     });
     let mut seed = SEED;
     group.bench_function("argmin", |b| {

@@ -23,7 +23,7 @@ fn bench_m<const N: usize>(group: &mut BenchmarkGroup<'_, BenchClock>, kind: Clo
     // A tick from a fixed start: the cost of an iteration does not depend on where the
     // search is, and the start stays away from the joint limits for every m.
     let g0 = problem.objective(&target, &state);
-    let out = solver.tick(&problem, &state, &target).unwrap();
+    let out = solver.tick(&problem, &state, &target.into()).unwrap();
     assert!(out.objective < g0, "m = {N}: the tick makes progress");
     group.bench_function(BenchmarkId::new("baornn_iteration", N), |b| {
         b.iter_custom(|ticks| {
@@ -31,7 +31,7 @@ fn bench_m<const N: usize>(group: &mut BenchmarkGroup<'_, BenchClock>, kind: Clo
             for _ in 0..ticks {
                 std::hint::black_box(
                     solver
-                        .tick(&problem, std::hint::black_box(&state), &target)
+                        .tick(&problem, std::hint::black_box(&state), &target.into())
                         .unwrap(),
                 );
             }

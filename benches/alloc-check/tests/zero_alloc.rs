@@ -30,7 +30,7 @@ fn allocations_over_ticks<S: TrackingSolver<7>>(
             state = home;
         }
         let target = circle.position((tick_in_run + 1) as f64 * problem.ts());
-        let out = solver.tick(problem, &state, &target).unwrap();
+        let out = solver.tick(problem, &state, &target.into()).unwrap();
         state = out.state;
         checksum += out.objective;
     }

@@ -48,12 +48,12 @@ fn solvers() -> f64 {
     let target = Circle::paper().position(black_box(0.01));
     let mut total = 0.0;
     if let Ok(mut baornn) = Baornn::new(BaornnParams::paper(), black_box(42)) {
-        if let Ok(out) = baornn.tick(&problem, &start, &target) {
+        if let Ok(out) = baornn.tick(&problem, &start, &target.into()) {
             total += out.objective;
         }
     }
     if let Ok(mut pso) = Pso::<7, 100>::new(PsoParams::default(), black_box(42)) {
-        if let Ok(out) = pso.tick(&problem, &start, &target) {
+        if let Ok(out) = pso.tick(&problem, &start, &target.into()) {
             total += out.objective;
         }
     }

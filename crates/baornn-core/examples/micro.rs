@@ -94,7 +94,7 @@ fn main() {
     let target = nalgebra::Vector3::new(1.0, 0.0, 1.0);
     time("baornn tick (1 it)", n / 5, |i| {
         solver
-            .tick(&problem, &states[i & 1023], &target)
+            .tick(&problem, &states[i & 1023], &target.into())
             .unwrap()
             .objective
     });
@@ -108,7 +108,7 @@ fn main() {
     .unwrap();
     time("baornn tick (100 it)/100", n / 500, |i| {
         solver
-            .tick(&problem, &states[i & 1023], &target)
+            .tick(&problem, &states[i & 1023], &target.into())
             .unwrap()
             .objective
     });
@@ -122,7 +122,7 @@ fn main() {
     )
     .unwrap();
     time("pso tick 100x20", n / 2000, |i| {
-        pso.tick(&problem, &states[i & 1023], &target)
+        pso.tick(&problem, &states[i & 1023], &target.into())
             .unwrap()
             .objective
     });

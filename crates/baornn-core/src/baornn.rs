@@ -18,16 +18,19 @@
 //! then reaches about as far as a random walk of n steps of that size, √n·(δ/√n) = δ, rather
 //! than n·δ. See `BENCHMARKS.md` for the measurement behind the choice.
 
+use core::time::Duration;
+
 use mm_kinematics::{RobotState, WheelSpeeds};
-use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::direction::{axpy, random_unit_direction};
 use crate::error::CoreError;
+use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::Constraint;
-use crate::solver::{check_tick_inputs, TickOutcome, TrackingSolver};
+use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
 
 /// How the antenna length λ follows the objective g.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -78,6 +81,9 @@ pub struct BaornnParams {
     /// Stop a tick once it has used this many objective evaluations (3 per iteration, 1 to
     /// evaluate the start); `None` runs all `iterations`.
     pub max_evaluations: Option<u32>,
+    /// Stop a tick once this much time has passed (checked before each iteration); `None`
+    /// runs without a time limit. Makes runs machine-dependent (see [`crate::budget`]).
+    pub max_duration: Option<Duration>,
 }
 
 impl Default for BaornnParams {
@@ -89,6 +95,7 @@ impl Default for BaornnParams {
             step_rule: StepRule::Sqrt,
             iteration_scaling: IterationScaling::InverseSqrt,
             max_evaluations: None,
+            max_duration: None,
         }
     }
 }
@@ -115,6 +122,11 @@ impl BaornnParams {
                 name: "max_evaluations",
             });
         }
+        if self.max_duration.is_some_and(|d| d.is_zero()) {
+            return Err(CoreError::InvalidParameter {
+                name: "max_duration",
+            });
+        }
         Ok(self)
     }
 }
@@ -124,14 +136,28 @@ impl BaornnParams {
 pub struct Baornn<const N: usize> {
     params: BaornnParams,
     rng: Xoshiro256PlusPlus,
+    clock: Option<Clock>,
 }
 
 impl<const N: usize> Baornn<N> {
     /// A controller with checked `params`, its random stream seeded with `seed`.
     pub fn new(params: BaornnParams, seed: u64) -> Result<Self, CoreError> {
+        Self::with_clock(params, seed, default_clock())
+    }
+
+    /// As [`new`](Self::new), with the clock `max_duration` is measured by (needed without
+    /// the `std` feature).
+    pub fn with_clock(
+        params: BaornnParams,
+        seed: u64,
+        clock: Option<Clock>,
+    ) -> Result<Self, CoreError> {
+        let params = params.validated()?;
+        check_duration(params.max_duration, clock)?;
         Ok(Self {
-            params: params.validated()?,
+            params,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            clock,
         })
     }
 
@@ -142,14 +168,15 @@ impl<const N: usize> Baornn<N> {
 
     /// One tick, calling `trace(iteration, g)` with the best objective after each iteration
     /// (iteration 0 is the start of the tick), e.g. to check that g never rises.
-    pub fn tick_traced(
+    pub fn tick_traced<O: Objective<N>>(
         &mut self,
-        problem: &TrackingProblem<N>,
+        problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
-        target: &Vector3<f64>,
+        target: &Target,
         mut trace: impl FnMut(u32, f64),
     ) -> Result<TickOutcome<N>, CoreError> {
         check_tick_inputs(problem, current, target)?;
+        let deadline = Deadline::start(self.clock, self.params.max_duration);
         let set = problem.feasible_set(current);
         let dim = problem.dim();
         let p = &self.params;
@@ -158,11 +185,21 @@ impl<const N: usize> Baornn<N> {
 
         let mut best = *current;
         let mut wheels = WheelSpeeds::default();
-        let mut g = problem.objective(target, &best);
+        let mut g = problem.value(target, current, &best);
+        let g_start = g;
         let mut evaluations = 1u32;
         let mut iterations = 0u32;
+        let mut cut = None;
         trace(0, g);
-        while iterations < p.iterations && evaluations.saturating_add(3) <= budget {
+        while iterations < p.iterations {
+            if evaluations.saturating_add(3) > budget {
+                cut = Some(ExitReason::EvaluationBudget);
+                break;
+            }
+            if deadline.expired() {
+                cut = Some(ExitReason::TimeBudget);
+                break;
+            }
             let lambda = match p.step_rule {
                 StepRule::Sqrt => c1 * libm::sqrt(g),
                 StepRule::Linear => c1 * g,
@@ -174,7 +211,7 @@ impl<const N: usize> Baornn<N> {
             set.project(&mut left);
             let mut right = axpy(&best, -lambda, &b, dim);
             set.project(&mut right);
-            let [g_left, g_right] = problem.objective_pair(target, &left, &right);
+            let [g_left, g_right] = problem.value_pair(target, current, &left, &right);
             let sign = if g_left > g_right {
                 1.0
             } else if g_left < g_right {
@@ -184,7 +221,7 @@ impl<const N: usize> Baornn<N> {
             };
             let mut candidate = axpy(&best, -delta * sign, &b, dim);
             let candidate_wheels = set.project(&mut candidate);
-            let g_candidate = problem.objective(target, &candidate);
+            let g_candidate = problem.value(target, current, &candidate);
             evaluations += 3;
             iterations += 1;
             if g_candidate < g {
@@ -194,22 +231,26 @@ impl<const N: usize> Baornn<N> {
             }
             trace(iterations, g);
         }
-        Ok(TickOutcome {
-            state: best,
-            objective: g,
+        Ok(finish_tick(
+            problem,
+            current,
+            best,
+            g_start,
+            g,
             evaluations,
             iterations,
-            wheel_speeds: wheels,
-        })
+            wheels,
+            cut,
+        ))
     }
 }
 
-impl<const N: usize> TrackingSolver<N> for Baornn<N> {
+impl<const N: usize, O: Objective<N>> TrackingSolver<N, O> for Baornn<N> {
     fn tick(
         &mut self,
-        problem: &TrackingProblem<N>,
+        problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
-        target: &Vector3<f64>,
+        target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
         self.tick_traced(problem, current, target, |_, _| {})
     }

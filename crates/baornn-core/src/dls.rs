@@ -18,16 +18,27 @@
 //!    turn it off the descent direction, and the robot could stall far from the target;
 //! 5. the best state of the tick is kept.
 //!
-//! Fixed-size 3 × 3 algebra only: no heap, no_std. Each iteration costs one Jacobian pass and
-//! one forward-kinematics pass; both count as evaluations.
+//! Fixed-size algebra only: no heap, no_std. Each iteration costs one Jacobian pass and
+//! one objective evaluation; both count as evaluations.
+//!
+//! Tasks beyond the tip position come through the objective's [`Residual`]: the pose task
+//! stacks three rotation rows (ω_err = log(R_target·Rᵀ), weighted by w_r) on the position
+//! rows, the axis task two rows across the tool axis; the system is then 6 × 6 (unused rows
+//! padded with an identity block that leaves them out). Posture is a secondary task in the
+//! null space of the primary one; the base preference w_b weighs the wheel variables by
+//! 1/(1 + w_b)² in the metric. A position-only objective runs the 3 × 3 path unchanged.
+
+use core::time::Duration;
 
 use mm_kinematics::{RobotState, WheelSpeeds};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
+use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::error::CoreError;
+use crate::objective::{Residual, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::Constraint;
-use crate::solver::{check_tick_inputs, TickOutcome, TrackingSolver};
+use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
 
 /// Parameters of [`Dls`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,6 +53,12 @@ pub struct DlsParams {
     pub singular_threshold: f64,
     /// Cap on the task-space error used per iteration, metres (default 0.05).
     pub max_error_step: f64,
+    /// Cap on the rotation error used per iteration, radians (default 0.2), for the pose and
+    /// axis tasks.
+    pub max_rotation_step: f64,
+    /// Stop a tick once this much time has passed (checked before each iteration); makes
+    /// runs machine-dependent (see [`crate::budget`]).
+    pub max_duration: Option<Duration>,
 }
 
 impl Default for DlsParams {
@@ -52,6 +69,8 @@ impl Default for DlsParams {
             min_damping: 1e-4,
             singular_threshold: 0.05,
             max_error_step: 0.05,
+            max_rotation_step: 0.2,
+            max_duration: None,
         }
     }
 }
@@ -81,6 +100,16 @@ impl DlsParams {
                 name: "max_error_step",
             });
         }
+        if !positive(self.max_rotation_step) {
+            return Err(CoreError::InvalidParameter {
+                name: "max_rotation_step",
+            });
+        }
+        if self.max_duration.is_some_and(|d| d.is_zero()) {
+            return Err(CoreError::InvalidParameter {
+                name: "max_duration",
+            });
+        }
         Ok(self)
     }
 }
@@ -89,14 +118,20 @@ impl DlsParams {
 #[derive(Clone, Debug)]
 pub struct Dls<const N: usize> {
     params: DlsParams,
+    clock: Option<Clock>,
 }
 
 impl<const N: usize> Dls<N> {
     /// A solver with checked `params`.
     pub fn new(params: DlsParams) -> Result<Self, CoreError> {
-        Ok(Self {
-            params: params.validated()?,
-        })
+        Self::with_clock(params, default_clock())
+    }
+
+    /// As [`new`](Self::new), with the clock `max_duration` is measured by.
+    pub fn with_clock(params: DlsParams, clock: Option<Clock>) -> Result<Self, CoreError> {
+        let params = params.validated()?;
+        check_duration(params.max_duration, clock)?;
+        Ok(Self { params, clock })
     }
 
     /// The parameters.
@@ -122,14 +157,143 @@ fn smallest_eigenvalue(a: &Matrix3<f64>) -> f64 {
     q + 2.0 * p * libm::cos(phi + 2.0 * core::f64::consts::FRAC_PI_3)
 }
 
-impl<const N: usize> TrackingSolver<N> for Dls<N> {
+/// Smallest eigenvalue of a symmetric positive semi-definite 6 × 6 matrix.
+fn smallest_eigenvalue6(a: &Matrix6<f64>) -> f64 {
+    a.symmetric_eigenvalues().min()
+}
+
+/// One iteration's task columns, in an R-row task space.
+struct TaskColumns<const R: usize, const N: usize> {
+    error: SVector<f64, R>,
+    joints: [SVector<f64, R>; N],
+    wheels: [SVector<f64, R>; 2],
+    /// Rows from `pad` on are unused: an identity block there keeps them out of the damping.
+    pad: usize,
+}
+
+/// Per-tick constants of the step computation.
+struct StepSetup<'a, const N: usize> {
+    params: &'a DlsParams,
+    m: usize,
+    ts: f64,
+    lim: f64,
+    lower: &'a [f64; N],
+    upper: &'a [f64; N],
+    /// Metric weight of the wheel variables, 1/(1 + w_b)² (1 for the plain task).
+    wheel_metric: f64,
+    /// Nominal joints and gain of the null-space posture task.
+    posture: Option<(&'a [f64; N], f64)>,
+}
+
+/// Steps 2 and 4 of the module docs: the damped least-squares step with its active set, and
+/// the null-space posture step. Returns the joint and wheel-speed steps, or `None` when the
+/// system cannot be factored.
+fn dls_step<const R: usize, const N: usize>(
+    setup: &StepSetup<'_, N>,
+    cols: &TaskColumns<R, N>,
+    candidate: &RobotState<N>,
+    wheel_now: [f64; 2],
+    smallest: fn(&SMatrix<f64, R, R>) -> f64,
+) -> Option<([f64; N], [f64; 2])> {
+    let (p, m, ts, lim) = (setup.params, setup.m, setup.ts, setup.lim);
+    let (lower, upper, wm) = (setup.lower, setup.upper, setup.wheel_metric);
+    // Active set: a variable on a bound whose step points outward is dropped and the
+    // system solved again (at most m + 2 times).
+    let mut frozen = [false; N];
+    let mut wheel_frozen = [false; 2];
+    let mut step = [0.0; N];
+    let mut wheel_step = [0.0; 2];
+    let mut factor = None;
+    for _ in 0..m + 3 {
+        let mut jjt = SMatrix::<f64, R, R>::zeros();
+        for (col, &f) in cols.joints[..m].iter().zip(&frozen[..m]) {
+            if !f {
+                jjt += col * col.transpose();
+            }
+        }
+        for (col, &f) in cols.wheels.iter().zip(&wheel_frozen) {
+            if !f {
+                jjt += col * col.transpose() * wm;
+            }
+        }
+        for r in cols.pad..R {
+            jjt[(r, r)] += 1.0;
+        }
+        let sigma_min2 = smallest(&jjt).max(0.0);
+        let eps2 = p.singular_threshold * p.singular_threshold;
+        let mut mu2 = p.min_damping * p.min_damping;
+        if sigma_min2 < eps2 {
+            mu2 += p.damping * p.damping * (1.0 - sigma_min2 / eps2);
+        }
+        // Symmetric positive definite by construction (μ_min > 0).
+        let chol = (jjt + SMatrix::<f64, R, R>::identity() * mu2).cholesky()?;
+        let y = chol.solve(&cols.error);
+        let mut changed = false;
+        for j in 0..m {
+            step[j] = if frozen[j] {
+                0.0
+            } else {
+                cols.joints[j].dot(&y)
+            };
+            let q = candidate.q[j];
+            let outward = (q >= upper[j] && step[j] > 0.0) || (q <= lower[j] && step[j] < 0.0);
+            if outward {
+                frozen[j] = true;
+                changed = true;
+            }
+        }
+        for w in 0..2 {
+            wheel_step[w] = if wheel_frozen[w] {
+                0.0
+            } else {
+                cols.wheels[w].dot(&y) * wm / ts
+            };
+            let outward = (wheel_now[w] >= lim && wheel_step[w] > 0.0)
+                || (wheel_now[w] <= -lim && wheel_step[w] < 0.0);
+            if outward {
+                wheel_frozen[w] = true;
+                changed = true;
+            }
+        }
+        factor = Some(chol);
+        if !changed {
+            break;
+        }
+    }
+    if let (Some((nominal, gain)), Some(chol)) = (setup.posture, factor) {
+        // z − W·Jᵀ(J·W·Jᵀ + μ²I)⁻¹·J·z: the posture step the primary task does not see.
+        let mut z = [0.0; N];
+        let mut jz = SVector::<f64, R>::zeros();
+        for j in 0..m {
+            if !frozen[j] {
+                z[j] = gain * (nominal[j] - candidate.q[j]);
+                jz += cols.joints[j] * z[j];
+            }
+        }
+        let y2 = chol.solve(&jz);
+        for j in 0..m {
+            if !frozen[j] {
+                step[j] += z[j] - cols.joints[j].dot(&y2);
+            }
+        }
+        for w in 0..2 {
+            if !wheel_frozen[w] {
+                wheel_step[w] -= cols.wheels[w].dot(&y2) * wm / ts;
+            }
+        }
+    }
+    Some((step, wheel_step))
+}
+
+impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
     fn tick(
         &mut self,
-        problem: &TrackingProblem<N>,
+        problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
-        target: &Vector3<f64>,
+        target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
         check_tick_inputs(problem, current, target)?;
+        let deadline = Deadline::start(self.clock, self.params.max_duration);
         let p = &self.params;
         let robot = problem.robot();
         let cart = robot.cart();
@@ -137,89 +301,84 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
         let m = robot.dof();
         let set = problem.feasible_set(current);
         let lim = cart.max_wheel_speed;
+        let objective = problem.objective_fn();
+        let position_only = objective.position_only();
+        let base = 1.0 / (1.0 + objective.base_weight());
+        let setup = StepSetup {
+            params: p,
+            m,
+            ts,
+            lim,
+            lower: set.joint_lower(),
+            upper: set.joint_upper(),
+            wheel_metric: base * base,
+            posture: objective.posture(),
+        };
 
         let mut best = *current;
         let mut best_wheels = WheelSpeeds::default();
-        let mut g_best = problem.objective(target, current);
+        let mut g_best = problem.value(target, current, current);
+        let g_start = g_best;
         let mut evaluations = 1u32;
 
         let mut candidate = *current;
         let mut wheels = WheelSpeeds::default();
-        let mut joint_cols = [Vector3::zeros(); N];
-        let mut wheel_cols = [Vector3::zeros(); 2];
         let (lower, upper) = (set.joint_lower(), set.joint_upper());
         let mut iterations = 0;
-        'iterate: while iterations < p.iterations {
-            let tip = robot.jacobian(&candidate, &mut joint_cols, &mut wheel_cols);
-            evaluations += 1;
-            let mut e = target - tip;
-            let len = e.norm();
-            if len > p.max_error_step {
-                e *= p.max_error_step / len;
+        let mut cut = None;
+        while iterations < p.iterations {
+            if deadline.expired() {
+                cut = Some(ExitReason::TimeBudget);
+                break;
             }
             let wheel_now = [wheels.left, wheels.right];
-
-            // Active set: a variable on a bound whose step points outward is dropped and the
-            // 3 × 3 system solved again (at most m + 2 times).
-            let mut frozen = [false; N];
-            let mut wheel_frozen = [false; 2];
-            let mut step = [0.0; N];
-            let mut wheel_step = [0.0; 2];
-            for _ in 0..m + 3 {
-                let mut jjt = Matrix3::zeros();
-                for (col, &f) in joint_cols[..m].iter().zip(&frozen[..m]) {
-                    if !f {
-                        jjt += col * col.transpose();
-                    }
-                }
-                for (col, &f) in wheel_cols.iter().zip(&wheel_frozen) {
-                    if !f {
-                        jjt += col * col.transpose();
-                    }
-                }
-                let sigma_min2 = smallest_eigenvalue(&jjt).max(0.0);
-                let eps2 = p.singular_threshold * p.singular_threshold;
-                let mut mu2 = p.min_damping * p.min_damping;
-                if sigma_min2 < eps2 {
-                    mu2 += p.damping * p.damping * (1.0 - sigma_min2 / eps2);
-                }
-                // Symmetric positive definite by construction (μ_min > 0).
-                let Some(chol) = (jjt + Matrix3::identity() * mu2).cholesky() else {
-                    break 'iterate;
+            let step = if position_only {
+                let mut cols = TaskColumns::<3, N> {
+                    error: Vector3::zeros(),
+                    joints: [Vector3::zeros(); N],
+                    wheels: [Vector3::zeros(); 2],
+                    pad: 3,
                 };
-                let y = chol.solve(&e);
-                let mut changed = false;
-                for j in 0..m {
-                    step[j] = if frozen[j] {
-                        0.0
-                    } else {
-                        joint_cols[j].dot(&y)
-                    };
-                    let q = candidate.q[j];
-                    let outward =
-                        (q >= upper[j] && step[j] > 0.0) || (q <= lower[j] && step[j] < 0.0);
-                    if outward {
-                        frozen[j] = true;
-                        changed = true;
-                    }
+                let tip = robot.jacobian(&candidate, &mut cols.joints, &mut cols.wheels);
+                let mut e = target.position - tip;
+                let len = e.norm();
+                if len > p.max_error_step {
+                    e *= p.max_error_step / len;
                 }
-                for w in 0..2 {
-                    wheel_step[w] = if wheel_frozen[w] {
-                        0.0
-                    } else {
-                        wheel_cols[w].dot(&y) / ts
-                    };
-                    let outward = (wheel_now[w] >= lim && wheel_step[w] > 0.0)
-                        || (wheel_now[w] <= -lim && wheel_step[w] < 0.0);
-                    if outward {
-                        wheel_frozen[w] = true;
-                        changed = true;
-                    }
+                cols.error = e;
+                dls_step(&setup, &cols, &candidate, wheel_now, smallest_eigenvalue)
+            } else {
+                let jac = robot.pose_jacobian(&candidate);
+                let task = objective.task_rows(&jac, target);
+                let mut e = task.error;
+                let len = e.fixed_rows::<3>(0).norm();
+                if len > p.max_error_step {
+                    e.fixed_rows_mut::<3>(0).scale_mut(p.max_error_step / len);
                 }
-                if !changed {
-                    break;
+                // The rotation rows carry w_r·angle; cap the angle, not the weighted length.
+                let w = task.rotation_weight;
+                let rot = e.fixed_rows::<3>(3).norm();
+                if w > 0.0 && rot > w * p.max_rotation_step {
+                    e.fixed_rows_mut::<3>(3)
+                        .scale_mut(w * p.max_rotation_step / rot);
                 }
-            }
+                let column = |lin: &Vector3<f64>, ang: &Vector3<f64>| -> Vector6<f64> {
+                    task.select * Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
+                };
+                let cols = TaskColumns::<6, N> {
+                    error: e,
+                    joints: core::array::from_fn(|j| {
+                        column(&jac.joint_linear[j], &jac.joint_angular[j])
+                    }),
+                    wheels: [0, 1].map(|w| column(&jac.wheel_linear[w], &jac.wheel_angular[w])),
+                    pad: task.rows,
+                };
+                dls_step(&setup, &cols, &candidate, wheel_now, smallest_eigenvalue6)
+            };
+            evaluations += 1;
+            let Some((step, wheel_step)) = step else {
+                break;
+            };
 
             // The step is scaled as a whole to stay inside the tick's box and the wheel
             // limits: clipping entries one by one would turn it away from the descent
@@ -252,7 +411,7 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
             proposal.cart = cart.integrate(current.cart, wheels, ts);
             wheels = set.project(&mut proposal);
             candidate = proposal;
-            let g = problem.objective(target, &candidate);
+            let g = problem.value(target, current, &candidate);
             evaluations += 1;
             iterations += 1;
             if g < g_best {
@@ -261,13 +420,17 @@ impl<const N: usize> TrackingSolver<N> for Dls<N> {
                 best_wheels = wheels;
             }
         }
-        Ok(TickOutcome {
-            state: best,
-            objective: g_best,
+        Ok(finish_tick(
+            problem,
+            current,
+            best,
+            g_start,
+            g_best,
             evaluations,
             iterations,
-            wheel_speeds: best_wheels,
-        })
+            best_wheels,
+            cut,
+        ))
     }
 
     fn reseed(&mut self, _seed: u64) {}

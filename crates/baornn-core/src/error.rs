@@ -31,6 +31,10 @@ pub enum CoreError {
         /// The compile-time capacity.
         capacity: usize,
     },
+    /// A target rotation is not orthonormal within 1e-6 or has determinant −1.
+    NotARotation,
+    /// The objective needs a target orientation (pose or axis task) and the target has none.
+    MissingRotation,
     /// An error from the kinematic model.
     Model(ModelError),
 }
@@ -61,6 +65,14 @@ impl fmt::Display for CoreError {
             } => write!(
                 f,
                 "swarm_size {requested} exceeds this solver's capacity of {capacity} particles"
+            ),
+            CoreError::NotARotation => write!(
+                f,
+                "target rotation is not orthonormal within 1e-6 (or is a reflection)"
+            ),
+            CoreError::MissingRotation => write!(
+                f,
+                "the pose and axis tasks need a target rotation and the target has none"
             ),
             CoreError::Model(e) => write!(f, "{e}"),
         }

@@ -5,7 +5,9 @@
 //! wheel-speed limits and the cart's no-side-slip constraint. Follow one tick:
 //!
 //! 1. [`TrackingProblem`] holds the robot, Ts and the constraint set; its
-//!    [`objective`](TrackingProblem::objective) is g = ‖x_r − F(Θ)‖ (eq. 11).
+//!    objective is by default g = ‖x_r − F(Θ)‖ (eq. 11, [`TipPosition`]); [`TaskObjective`]
+//!    adds orientation (pose or tool axis), posture and base terms, and any [`Objective`]
+//!    can take its place.
 //! 2. [`FeasibleSet`] is the set reachable from Θ_k in one tick;
 //!    [`project_onto_feasible`](FeasibleSet::project_onto_feasible) is the one projection
 //!    P_Ω every solver uses.
@@ -23,17 +25,19 @@
 //! let mut solver = Baornn::new(BaornnParams::paper(), 42).unwrap();
 //! let target = Circle::paper().position(0.01);
 //! let start = problem.robot().home();
-//! let out = solver.tick(&problem, &start, &target).unwrap();
+//! let out = solver.tick(&problem, &start, &target.into()).unwrap();
 //! // Greedy: a tick never ends worse than it started.
 //! assert!(out.objective <= problem.objective(&target, &start));
 //! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod baornn;
+pub mod budget;
 pub mod direction;
 pub mod dls;
 pub mod error;
 pub mod metrics;
+pub mod objective;
 pub mod problem;
 pub mod projection;
 pub mod pso;
@@ -45,21 +49,28 @@ pub use baornn::{Baornn, BaornnParams, IterationScaling, StepRule};
 pub use dls::{Dls, DlsParams};
 pub use error::CoreError;
 pub use metrics::{ErrorStats, MetricsAccumulator, TrackingMetrics};
+pub use objective::{Objective, Residual, Target, Task, TaskObjective, TaskRows, TipPosition};
 pub use problem::TrackingProblem;
 pub use projection::{Constraint, FeasibleSet};
 pub use pso::{Pso, PsoParams};
-pub use solver::{TickOutcome, TrackingSolver};
+pub use solver::{
+    check_tick_inputs, finish_tick, ActiveLimits, ExitReason, TickOutcome, TickStatus,
+    TrackingSolver,
+};
 pub use tracking::{record_into, track, TickRecord, TrackingOptions, TrackingSummary};
-pub use trajectory::{Circle, PaperTrajectory, PiecewiseLinear, Rectangle, Rhodonea, Trajectory};
+pub use trajectory::{
+    Circle, PaperTrajectory, PiecewiseLinear, Rectangle, Rhodonea, Trajectory, WithRotation,
+};
 
 pub use mm_kinematics;
 
 /// The types most users need, with the kinematics prelude.
 pub mod prelude {
     pub use crate::{
-        track, Baornn, BaornnParams, Circle, CoreError, Dls, DlsParams, PaperTrajectory,
-        PiecewiseLinear, Pso, PsoParams, Rectangle, Rhodonea, TickOutcome, TrackingOptions,
-        TrackingProblem, TrackingSolver, Trajectory,
+        track, Baornn, BaornnParams, Circle, CoreError, Dls, DlsParams, ExitReason, Objective,
+        PaperTrajectory, PiecewiseLinear, Pso, PsoParams, Rectangle, Residual, Rhodonea, Target,
+        Task, TaskObjective, TickOutcome, TipPosition, TrackingOptions, TrackingProblem,
+        TrackingSolver, Trajectory, WithRotation,
     };
     pub use mm_kinematics::prelude::*;
 }

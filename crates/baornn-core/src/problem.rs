@@ -3,20 +3,29 @@
 //! Minimise g(x_r, Θ) = ‖x_r − F(Θ)‖₂ over the next state Θ, subject to joint limits, wheel
 //! speeds within ±φ̇_max, the nonholonomic constraint h = 0 and, optionally, joint velocity
 //! limits |θ − θ_k| ≤ v_max·Ts. The constraints are enforced by [`FeasibleSet`].
+//!
+//! The objective is pluggable ([`Objective`]); g above, [`TipPosition`], is the default.
 
 use mm_kinematics::{MobileManipulator, RobotState};
 use nalgebra::Vector3;
 
 use crate::error::CoreError;
+use crate::objective::{Objective, Target, TipPosition};
 use crate::projection::FeasibleSet;
 
-/// One robot, one tick period and one constraint set: everything a solver needs.
+/// One robot, one tick period, one constraint set and one objective `O`: everything a solver
+/// needs.
 #[derive(Clone, Debug, PartialEq)]
-pub struct TrackingProblem<const N: usize> {
+pub struct TrackingProblem<const N: usize, O = TipPosition> {
     robot: MobileManipulator<N>,
     ts: f64,
     joint_velocity_limits: bool,
+    objective: O,
+    tolerance: f64,
 }
+
+/// Default [`TrackingProblem::tolerance`]: 0.1 mm.
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 
 impl<const N: usize> TrackingProblem<N> {
     /// The default problem: joint velocity limits of the model enforced.
@@ -28,6 +37,8 @@ impl<const N: usize> TrackingProblem<N> {
             robot,
             ts,
             joint_velocity_limits: true,
+            objective: TipPosition,
+            tolerance: DEFAULT_TOLERANCE,
         })
     }
 
@@ -35,6 +46,40 @@ impl<const N: usize> TrackingProblem<N> {
     /// joint velocity limits.
     pub fn paper(robot: MobileManipulator<N>, ts: f64) -> Result<Self, CoreError> {
         Ok(Self::new(robot, ts)?.with_joint_velocity_limits(false))
+    }
+}
+
+impl<const N: usize, O> TrackingProblem<N, O> {
+    /// The same problem with another objective.
+    pub fn with_objective<P: Objective<N>>(self, objective: P) -> TrackingProblem<N, P> {
+        TrackingProblem {
+            robot: self.robot,
+            ts: self.ts,
+            joint_velocity_limits: self.joint_velocity_limits,
+            objective,
+            tolerance: self.tolerance,
+        }
+    }
+
+    /// The objective.
+    pub fn objective_fn(&self) -> &O {
+        &self.objective
+    }
+
+    /// Sets the tolerance (same units as the objective, ≥ 0) under which a tick reports
+    /// [`ExitReason::Converged`](crate::ExitReason::Converged). It only labels the outcome:
+    /// a tick still runs its iterations.
+    pub fn with_tolerance(mut self, tolerance: f64) -> Result<Self, CoreError> {
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(CoreError::InvalidParameter { name: "tolerance" });
+        }
+        self.tolerance = tolerance;
+        Ok(self)
+    }
+
+    /// The convergence tolerance.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     /// Turns the joint velocity limits on or off.
@@ -63,7 +108,7 @@ impl<const N: usize> TrackingProblem<N> {
         self.robot.dof() + 3
     }
 
-    /// The objective g(x_r, Θ) = ‖x_r − F(Θ)‖₂ (eq. 11), metres.
+    /// The position objective g(x_r, Θ) = ‖x_r − F(Θ)‖₂ (eq. 11), metres, whatever `O` is.
     #[inline]
     pub fn objective(&self, target: &Vector3<f64>, state: &RobotState<N>) -> f64 {
         (target - self.robot.forward(state)).norm()
@@ -81,8 +126,32 @@ impl<const N: usize> TrackingProblem<N> {
         self.robot.forward_pair(a, b).map(|p| (target - p).norm())
     }
 
+    /// The problem's objective at `state`, for a tick that starts at `from`.
+    #[inline]
+    pub fn value(&self, target: &Target, from: &RobotState<N>, state: &RobotState<N>) -> f64
+    where
+        O: Objective<N>,
+    {
+        self.objective.value(&self.robot, target, from, state)
+    }
+
+    /// The objective at two states (see [`Objective::value_pair`]).
+    #[inline]
+    pub fn value_pair(
+        &self,
+        target: &Target,
+        from: &RobotState<N>,
+        a: &RobotState<N>,
+        b: &RobotState<N>,
+    ) -> [f64; 2]
+    where
+        O: Objective<N>,
+    {
+        self.objective.value_pair(&self.robot, target, from, a, b)
+    }
+
     /// The set of states reachable from `current` in one tick.
-    pub fn feasible_set(&self, current: &RobotState<N>) -> FeasibleSet<'_, N> {
+    pub fn feasible_set(&self, current: &RobotState<N>) -> FeasibleSet<'_, N, O> {
         FeasibleSet::new(self, current)
     }
 

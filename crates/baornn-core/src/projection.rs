@@ -15,6 +15,7 @@
 
 use mm_kinematics::{BodyRates, RobotState, WheelSpeeds};
 
+use crate::objective::TipPosition;
 use crate::problem::TrackingProblem;
 
 /// An OpEn-style projection: maps any proposal to a member of the set.
@@ -25,8 +26,8 @@ pub trait Constraint<const N: usize> {
 
 /// The states reachable from Θ_k in one tick (see the module docs).
 #[derive(Clone, Debug)]
-pub struct FeasibleSet<'a, const N: usize> {
-    problem: &'a TrackingProblem<N>,
+pub struct FeasibleSet<'a, const N: usize, O = TipPosition> {
+    problem: &'a TrackingProblem<N, O>,
     from: RobotState<N>,
     lower: [f64; N],
     upper: [f64; N],
@@ -34,9 +35,9 @@ pub struct FeasibleSet<'a, const N: usize> {
     cos_psi: f64,
 }
 
-impl<'a, const N: usize> FeasibleSet<'a, N> {
+impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
     /// The set reachable from `from` (assumed within its joint limits).
-    pub fn new(problem: &'a TrackingProblem<N>, from: &RobotState<N>) -> Self {
+    pub fn new(problem: &'a TrackingProblem<N, O>, from: &RobotState<N>) -> Self {
         let arm = problem.robot().arm();
         let mut lower = arm.lower();
         let mut upper = arm.upper();
@@ -113,7 +114,7 @@ impl<'a, const N: usize> FeasibleSet<'a, N> {
     }
 }
 
-impl<const N: usize> Constraint<N> for FeasibleSet<'_, N> {
+impl<const N: usize, O> Constraint<N> for FeasibleSet<'_, N, O> {
     #[inline]
     fn project(&self, state: &mut RobotState<N>) -> WheelSpeeds {
         let dof = self.problem.robot().dof();

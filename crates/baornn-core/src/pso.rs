@@ -17,15 +17,18 @@
 //!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
+use core::time::Duration;
+
 use mm_kinematics::{RobotState, WheelSpeeds};
-use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::error::CoreError;
+use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::Constraint;
-use crate::solver::{check_tick_inputs, TickOutcome, TrackingSolver};
+use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
 
 /// Stall window of the stopping rule (MATLAB's default `MaxStallIterations`).
 const MAX_STALL_WINDOW: usize = 64;
@@ -54,6 +57,9 @@ pub struct PsoParams {
     /// Half-width (rad or m) of the initial swarm around each joint; `None` uses the joint's
     /// velocity limit times Ts (0.1 where the model gives no velocity limit).
     pub initial_joint_span: Option<f64>,
+    /// Stop a tick once this much time has passed (checked before each iteration, after the
+    /// initial swarm); makes runs machine-dependent (see [`crate::budget`]).
+    pub max_duration: Option<Duration>,
 }
 
 impl Default for PsoParams {
@@ -69,6 +75,7 @@ impl Default for PsoParams {
             stall_iterations: 20,
             function_tolerance: 1e-6,
             initial_joint_span: None,
+            max_duration: None,
         }
     }
 }
@@ -110,6 +117,9 @@ impl PsoParams {
         {
             return bad("initial_joint_span");
         }
+        if self.max_duration.is_some_and(|d| d.is_zero()) {
+            return bad("max_duration");
+        }
         Ok(self)
     }
 
@@ -143,12 +153,23 @@ pub struct Pso<const N: usize, const S: usize> {
     social: [usize; S],
     /// Scratch permutation for drawing neighbourhoods without replacement.
     order: [usize; S],
+    clock: Option<Clock>,
 }
 
 impl<const N: usize, const S: usize> Pso<N, S> {
     /// A controller with checked `params` (an explicit `swarm_size` must fit in `S`).
     pub fn new(params: PsoParams, seed: u64) -> Result<Self, CoreError> {
+        Self::with_clock(params, seed, default_clock())
+    }
+
+    /// As [`new`](Self::new), with the clock `max_duration` is measured by.
+    pub fn with_clock(
+        params: PsoParams,
+        seed: u64,
+        clock: Option<Clock>,
+    ) -> Result<Self, CoreError> {
         let params = params.validated()?;
+        check_duration(params.max_duration, clock)?;
         if let Some(s) = params.swarm_size {
             if s > S {
                 return Err(CoreError::SwarmTooLarge {
@@ -169,6 +190,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             wheels: [WheelSpeeds::default(); S],
             social: [0; S],
             order: core::array::from_fn(|i| i),
+            clock,
         })
     }
 
@@ -182,14 +204,15 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     }
 }
 
-impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
+impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for Pso<N, S> {
     fn tick(
         &mut self,
-        problem: &TrackingProblem<N>,
+        problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
-        target: &Vector3<f64>,
+        target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
         check_tick_inputs(problem, current, target)?;
+        let deadline = Deadline::start(self.clock, self.params.max_duration);
         let dim = problem.dim();
         let n = self.params.swarm_size_for(dim);
         if n > S {
@@ -242,7 +265,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                 v.set(i, range * (2.0 * self.uniform() - 1.0));
             }
             let wheels = set.project(&mut x);
-            let g = problem.objective(target, &x);
+            let g = problem.value(target, current, &x);
             evaluations += 1;
             self.position[p] = x;
             self.velocity[p] = v;
@@ -272,7 +295,13 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
         let mut iterations = 0u32;
         let (c_self, c_social) = (self.params.self_weight, self.params.social_weight);
 
+        let g_start = self.best_value[0];
+        let mut cut = None;
         while iterations < max_iterations {
+            if deadline.expired() {
+                cut = Some(ExitReason::TimeBudget);
+                break;
+            }
             // Neighbourhoods as MATLAB draws them: the particle and `neighbors - 1` others
             // without replacement (a partial Fisher-Yates shuffle of the others); with the
             // whole swarm it is simply the best personal best.
@@ -355,7 +384,7 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
                     update(xq, vq, *oq, *sq, *lq, *hq);
                 }
                 let wheels = set.project(&mut x);
-                self.value[p] = problem.objective(target, &x);
+                self.value[p] = problem.value(target, current, &x);
                 self.wheels[p] = wheels;
                 evaluations += 1;
                 self.position[p] = x;
@@ -405,13 +434,17 @@ impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
             }
         }
 
-        Ok(TickOutcome {
-            state: self.best_position[i_best],
-            objective: g_best,
+        Ok(finish_tick(
+            problem,
+            current,
+            self.best_position[i_best],
+            g_start,
+            g_best,
             evaluations,
             iterations,
-            wheel_speeds: self.best_wheels[i_best],
-        })
+            self.best_wheels[i_best],
+            cut,
+        ))
     }
 
     fn reseed(&mut self, seed: u64) {

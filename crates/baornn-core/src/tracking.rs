@@ -6,12 +6,13 @@
 //! (or into a caller's slice with [`record_into`]).
 
 use mm_kinematics::{RobotState, WheelSpeeds};
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 
 use crate::error::CoreError;
 use crate::metrics::{MetricsAccumulator, TrackingMetrics};
+use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
-use crate::solver::TrackingSolver;
+use crate::solver::{TickStatus, TrackingSolver};
 use crate::trajectory::Trajectory;
 
 /// What one tick of a run produced.
@@ -29,12 +30,25 @@ pub struct TickRecord<const N: usize> {
     pub reference: Vector3<f64>,
     /// e = F(Θ_{k+1}) − x_r (eq. 21), metres.
     pub error: Vector3<f64>,
-    /// g = ‖e‖, metres.
+    /// ‖e‖, metres: the paper's g (the objective of the position task).
     pub objective: f64,
     /// Wheel speeds held over the tick, rad/s.
     pub wheel_speeds: WheelSpeeds,
     /// Objective evaluations the tick used.
     pub evaluations: u32,
+    /// The problem's objective at Θ_{k+1} (equal to `objective` for the position task).
+    pub value: f64,
+    /// R_target(t_{k+1}), if the trajectory has an orientation.
+    pub reference_rotation: Option<Rotation3<f64>>,
+    /// R(Θ_{k+1}), the world tip rotation.
+    pub tip_rotation: Rotation3<f64>,
+    /// Orientation error, radians ([`Objective::rotation_error`]: the angle of
+    /// R_targetᵀ·R, or between the tool axes for the axis task; 0 without a target rotation).
+    pub rotation_error: f64,
+    /// Joint velocity commands (θ_{k+1} − θ_k)/Ts.
+    pub joint_velocities: [f64; N],
+    /// The tick's exit reason and active limits.
+    pub status: TickStatus,
 }
 
 /// How long to run and where the settled figures start.
@@ -78,8 +92,8 @@ pub struct TrackingSummary<const N: usize> {
 
 /// Runs `solver` along `trajectory` from `initial` for `options.duration`, calling `on_tick`
 /// with every tick's record. Inputs are checked before the first tick.
-pub fn track<const N: usize, S, T, F>(
-    problem: &TrackingProblem<N>,
+pub fn track<const N: usize, O, S, T, F>(
+    problem: &TrackingProblem<N, O>,
     solver: &mut S,
     trajectory: &T,
     initial: &RobotState<N>,
@@ -87,7 +101,8 @@ pub fn track<const N: usize, S, T, F>(
     mut on_tick: F,
 ) -> Result<TrackingSummary<N>, CoreError>
 where
-    S: TrackingSolver<N> + ?Sized,
+    O: Objective<N>,
+    S: TrackingSolver<N, O> + ?Sized,
     T: Trajectory + ?Sized,
     F: FnMut(&TickRecord<N>),
 {
@@ -106,9 +121,14 @@ where
     for k in 0..ticks {
         let t = (k + 1) as f64 * ts;
         let reference = trajectory.position(t);
-        let out = solver.tick(problem, &state, &reference)?;
+        let goal = Target {
+            position: reference,
+            rotation: trajectory.rotation(t),
+        };
+        let out = solver.tick(problem, &state, &goal)?;
         state = out.state;
-        let tip = problem.robot().forward(&state);
+        // One pass for both; its position is `forward`'s, bit for bit.
+        let (tip, tip_rotation) = problem.robot().forward_rotation(&state);
         let error = tip - reference;
         let record = TickRecord {
             tick: k,
@@ -120,6 +140,12 @@ where
             objective: error.norm(),
             wheel_speeds: out.wheel_speeds,
             evaluations: out.evaluations,
+            value: out.objective,
+            reference_rotation: goal.rotation,
+            tip_rotation,
+            rotation_error: problem.objective_fn().rotation_error(&tip_rotation, &goal),
+            joint_velocities: out.joint_velocities,
+            status: out.status,
         };
         evaluations += u64::from(out.evaluations);
         metrics.push(&record);

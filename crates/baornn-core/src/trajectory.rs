@@ -1,22 +1,63 @@
 //! Reference paths x_r(t): the paper's circle, rectangle and rhodonea, and a piecewise-linear
-//! path through user samples (borrowed, no heap).
+//! path through user samples (borrowed, no heap); optionally with an orientation R_target(t).
 
 use core::f64::consts::TAU;
 
 use mm_kinematics::math::sin_cos;
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 
 use crate::error::CoreError;
+use crate::objective::checked_rotation;
 
 /// A reference path: the end-effector target at time `t` (seconds).
 pub trait Trajectory {
     /// x_r(t), metres, world frame.
     fn position(&self, t: f64) -> Vector3<f64>;
+
+    /// R_target(t), world frame; `None` (the default) leaves the orientation free.
+    fn rotation(&self, _t: f64) -> Option<Rotation3<f64>> {
+        None
+    }
 }
 
 impl<T: Trajectory + ?Sized> Trajectory for &T {
     fn position(&self, t: f64) -> Vector3<f64> {
         (**self).position(t)
+    }
+
+    fn rotation(&self, t: f64) -> Option<Rotation3<f64>> {
+        (**self).rotation(t)
+    }
+}
+
+/// A path with a constant orientation: `inner`'s positions, always `rotation`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WithRotation<T> {
+    inner: T,
+    rotation: Rotation3<f64>,
+}
+
+impl<T: Trajectory> WithRotation<T> {
+    /// `inner` with the constant orientation `rotation` (checked: finite, orthonormal
+    /// within 1e-6, determinant +1).
+    pub fn new(inner: T, rotation: Rotation3<f64>) -> Result<Self, CoreError> {
+        checked_rotation(rotation.matrix())?;
+        Ok(Self { inner, rotation })
+    }
+
+    /// The wrapped path.
+    pub fn inner(&self) -> &T {
+        &self.inner
+    }
+}
+
+impl<T: Trajectory> Trajectory for WithRotation<T> {
+    fn position(&self, t: f64) -> Vector3<f64> {
+        self.inner.position(t)
+    }
+
+    fn rotation(&self, _t: f64) -> Option<Rotation3<f64>> {
+        Some(self.rotation)
     }
 }
 
@@ -269,12 +310,14 @@ impl Trajectory for Rhodonea {
     }
 }
 
-/// Linear interpolation through samples (t_i, x_i); held constant before the first and after
-/// the last sample. Borrows the caller's slices.
+/// Linear interpolation through samples (t_i, x_i), and, if given, rotations R_i interpolated
+/// on SO(3) (slerp, the shorter arc); held constant before the first and after the last
+/// sample. Borrows the caller's slices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PiecewiseLinear<'a> {
     times: &'a [f64],
     points: &'a [[f64; 3]],
+    rotations: Option<&'a [Rotation3<f64>]>,
 }
 
 impl<'a> PiecewiseLinear<'a> {
@@ -290,24 +333,62 @@ impl<'a> PiecewiseLinear<'a> {
         if !points.iter().flatten().all(|v| v.is_finite()) {
             return Err(CoreError::InvalidParameter { name: "xyz" });
         }
-        Ok(Self { times, points })
+        Ok(Self {
+            times,
+            points,
+            rotations: None,
+        })
     }
-}
 
-impl Trajectory for PiecewiseLinear<'_> {
-    fn position(&self, t: f64) -> Vector3<f64> {
+    /// Adds one rotation per sample (each checked: finite, orthonormal within 1e-6, det +1).
+    pub fn with_rotations(mut self, rotations: &'a [Rotation3<f64>]) -> Result<Self, CoreError> {
+        if rotations.len() != self.times.len() {
+            return Err(CoreError::InvalidParameter { name: "rotations" });
+        }
+        for r in rotations {
+            checked_rotation(r.matrix())?;
+        }
+        self.rotations = Some(rotations);
+        Ok(self)
+    }
+
+    /// The sample interval containing `t`: (lo, hi, s) with the point at lo + s·(hi − lo).
+    fn locate(&self, t: f64) -> (usize, usize, f64) {
         let n = self.times.len();
-        let at = |i: usize| Vector3::from(self.points[i]);
         if n == 1 || t <= self.times[0] {
-            return at(0);
+            return (0, 0, 0.0);
         }
         if t >= self.times[n - 1] {
-            return at(n - 1);
+            return (n - 1, n - 1, 0.0);
         }
         // First sample strictly after t; t is inside (times[0], times[n-1]).
         let hi = self.times.partition_point(|&ti| ti <= t);
         let lo = hi - 1;
-        let s = (t - self.times[lo]) / (self.times[hi] - self.times[lo]);
+        (
+            lo,
+            hi,
+            (t - self.times[lo]) / (self.times[hi] - self.times[lo]),
+        )
+    }
+}
+
+impl Trajectory for PiecewiseLinear<'_> {
+    fn rotation(&self, t: f64) -> Option<Rotation3<f64>> {
+        let rotations = self.rotations?;
+        let (lo, hi, s) = self.locate(t);
+        Some(if lo == hi {
+            rotations[lo]
+        } else {
+            rotations[lo].slerp(&rotations[hi], s)
+        })
+    }
+
+    fn position(&self, t: f64) -> Vector3<f64> {
+        let at = |i: usize| Vector3::from(self.points[i]);
+        let (lo, hi, s) = self.locate(t);
+        if lo == hi {
+            return at(lo);
+        }
         at(lo) + (at(hi) - at(lo)) * s
     }
 }

@@ -94,7 +94,7 @@ fn run_property<S: TrackingSolver<7>>(
             .with_joint_velocity_limits(vlim);
         let from = random_state(&mut rng, problem.robot());
         let target = random_target(&mut rng, &from.cart);
-        let out = solver.tick(&problem, &from, &target).unwrap();
+        let out = solver.tick(&problem, &from, &target.into()).unwrap();
         let context = format!("{label} tick {k} (ts {ts}, vlim {vlim})");
         assert_feasible(&problem, &from, &out, &context);
         // Greedy/warm-started: never worse than standing still.
@@ -180,7 +180,7 @@ fn a_state_moving_to_a_far_target_keeps_wheels_saturated_not_exceeded() {
     let target = Vector3::new(1000.0, 0.0, 1.0);
     let mut state = problem.robot().home();
     for _ in 0..200 {
-        let out = solver.tick(&problem, &state, &target).unwrap();
+        let out = solver.tick(&problem, &state, &target.into()).unwrap();
         assert_feasible(&problem, &state, &out, "far target");
         state = out.state;
     }

@@ -29,7 +29,7 @@ fn objective_never_increases_within_a_tick() {
             let mut last = f64::INFINITY;
             let mut decreases = 0;
             let out = solver
-                .tick_traced(&problem, &from, &target, |_, g| {
+                .tick_traced(&problem, &from, &target.into(), |_, g| {
                     assert!(g <= last, "g rose from {last} to {g}");
                     if g < last {
                         decreases += 1;
@@ -84,7 +84,7 @@ fn static_reachable_target_is_reached_to_1e4() {
             let mut state = robot.home();
             let mut g = f64::INFINITY;
             for _ in 0..1500 {
-                let out = solver.tick(&problem, &state, &target).unwrap();
+                let out = solver.tick(&problem, &state, &target.into()).unwrap();
                 state = out.state;
                 g = out.objective;
                 if g < 1e-4 {
@@ -141,7 +141,7 @@ fn same_seed_same_numbers_bit_for_bit() {
     let tick = |seed| {
         Pso::<7, 100>::new(PsoParams::default(), seed)
             .unwrap()
-            .tick(&problem, &from, &target)
+            .tick(&problem, &from, &target.into())
             .unwrap()
     };
     assert_eq!(tick(4), tick(4));
@@ -188,20 +188,21 @@ fn bad_input_is_rejected_and_changes_nothing() {
     for (state, target, expected) in cases {
         let mut baornn = Baornn::<7>::new(BaornnParams::paper(), 1).unwrap();
         let mut pso = Pso::<7, 100>::new(PsoParams::default(), 1).unwrap();
-        assert_eq!(baornn.tick(&problem, &state, &target), Err(expected));
-        assert_eq!(pso.tick(&problem, &state, &target), Err(expected));
+        assert_eq!(baornn.tick(&problem, &state, &target.into()), Err(expected));
+        assert_eq!(pso.tick(&problem, &state, &target.into()), Err(expected));
         // The random stream is untouched: the next good tick equals a fresh solver's.
-        let fresh_b =
-            Baornn::<7>::new(BaornnParams::paper(), 1)
-                .unwrap()
-                .tick(&problem, &home, &good_target);
-        assert_eq!(baornn.tick(&problem, &home, &good_target), fresh_b);
+        let fresh_b = Baornn::<7>::new(BaornnParams::paper(), 1).unwrap().tick(
+            &problem,
+            &home,
+            &good_target.into(),
+        );
+        assert_eq!(baornn.tick(&problem, &home, &good_target.into()), fresh_b);
         let fresh_p = Pso::<7, 100>::new(PsoParams::default(), 1).unwrap().tick(
             &problem,
             &home,
-            &good_target,
+            &good_target.into(),
         );
-        assert_eq!(pso.tick(&problem, &home, &good_target), fresh_p);
+        assert_eq!(pso.tick(&problem, &home, &good_target.into()), fresh_p);
     }
     // And the loop rejects them before its first tick.
     let mut solver = Baornn::<7>::new(BaornnParams::paper(), 1).unwrap();
@@ -256,7 +257,7 @@ fn invalid_parameters_are_named() {
     let problem = paper_problem();
     let home = problem.robot().home();
     assert_eq!(
-        small.tick(&problem, &home, &Vector3::new(1.0, 0.0, 1.0)),
+        small.tick(&problem, &home, &Vector3::new(1.0, 0.0, 1.0).into()),
         Err(CoreError::SwarmTooLarge {
             requested: 100,
             capacity: 50
@@ -281,7 +282,7 @@ fn an_iteration_budget_stops_the_tick() {
         .tick(
             &problem,
             &problem.robot().home(),
-            &Vector3::new(1.0, 0.0, 1.0),
+            &Vector3::new(1.0, 0.0, 1.0).into(),
         )
         .unwrap();
     assert_eq!(out.iterations, 10);

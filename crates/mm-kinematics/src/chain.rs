@@ -11,6 +11,8 @@ use crate::error::{Field, ModelError};
 use crate::joint::Joint;
 use crate::math::{rotation_z_to, sin_cos, sin_cos_prefix, RigidTransform};
 
+mod pose;
+
 /// A serial chain with capacity for `N` movable joints, of which [`SerialChain::dof`] are used.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SerialChain<const N: usize> {

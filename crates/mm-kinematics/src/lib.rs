@@ -36,7 +36,7 @@ pub use error::{Field, ModelError};
 pub use iiwa14::{iiwa14, iiwa14_chain, IIWA14_DOF, IIWA14_JOINT_NAMES};
 pub use joint::{Joint, JointKind};
 pub use math::RigidTransform;
-pub use robot::{MobileManipulator, RobotState};
+pub use robot::{MobileManipulator, PoseJacobian, RobotState};
 #[cfg(feature = "urdf")]
 pub use urdf::{LinkRole, UrdfChain, UrdfError, UrdfErrorKind};
 

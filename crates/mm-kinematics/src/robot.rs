@@ -8,6 +8,9 @@ use crate::chain::SerialChain;
 use crate::error::ModelError;
 use crate::math::{sin_cos, RigidTransform};
 
+mod pose;
+pub use pose::PoseJacobian;
+
 /// Θ = [x̄, ȳ, ψ̄, θ1..θm]: the cart pose and the joint positions (the first `m` of `N`
 /// entries of `q` are used; the rest stay zero).
 #[derive(Clone, Copy, Debug, PartialEq)]

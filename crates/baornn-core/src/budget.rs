@@ -1,0 +1,76 @@
+//! The time budget of a tick (`max_duration`): a clock is a plain function returning
+//! monotonic nanoseconds, so the core stays `no_std` and a bare-metal user can pass a timer.
+//!
+//! A time budget makes a tick's result depend on how fast the machine ran it: with
+//! `max_duration` set, runs are no longer reproducible bit for bit (the evaluations each tick
+//! spent are reported in [`TickOutcome::evaluations`](crate::TickOutcome::evaluations)).
+
+use core::time::Duration;
+
+/// A monotonic clock: nanoseconds since an arbitrary fixed instant.
+pub type Clock = fn() -> u64;
+
+/// The clock the solvers use unless told otherwise: [`std_clock`] with the `std` feature,
+/// none without it (a `max_duration` then needs an explicit clock).
+pub fn default_clock() -> Option<Clock> {
+    #[cfg(feature = "std")]
+    {
+        Some(std_clock)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        None
+    }
+}
+
+/// `std::time::Instant`, as nanoseconds since the first call.
+#[cfg(feature = "std")]
+pub fn std_clock() -> u64 {
+    use std::sync::OnceLock;
+    use std::time::Instant;
+    static EPOCH: OnceLock<Instant> = OnceLock::new();
+    EPOCH.get_or_init(Instant::now).elapsed().as_nanos() as u64
+}
+
+/// A tick's deadline: inert when no `max_duration` is set.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Deadline {
+    clock: Option<Clock>,
+    end: u64,
+}
+
+impl Deadline {
+    /// Starts the budget now.
+    #[inline]
+    pub(crate) fn start(clock: Option<Clock>, max_duration: Option<Duration>) -> Self {
+        match (clock, max_duration) {
+            (Some(c), Some(d)) => Self {
+                clock: Some(c),
+                end: c().saturating_add(d.as_nanos().min(u128::from(u64::MAX)) as u64),
+            },
+            _ => Self {
+                clock: None,
+                end: u64::MAX,
+            },
+        }
+    }
+
+    /// Whether the budget is spent.
+    #[inline]
+    pub(crate) fn expired(&self) -> bool {
+        self.clock.is_some_and(|c| c() >= self.end)
+    }
+}
+
+/// Checks that a `max_duration` is positive and that a clock exists to measure it.
+pub(crate) fn check_duration(
+    max_duration: Option<Duration>,
+    clock: Option<Clock>,
+) -> Result<(), crate::CoreError> {
+    match max_duration {
+        Some(d) if d.is_zero() || clock.is_none() => Err(crate::CoreError::InvalidParameter {
+            name: "max_duration",
+        }),
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,76 @@
+//! Orientation-aware kinematics of a chain: the tip position with tip-frame directions, and
+//! the 6-row geometric Jacobian (linear and angular columns).
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{joint_motion, SerialChain};
+use crate::math::{sin_cos_prefix, RigidTransform};
+
+impl<const N: usize> SerialChain<N> {
+    /// Tip position f(θ) and the `K` tip-frame directions `dirs` expressed in the chain's base
+    /// frame, in one backward pass. With `K = 2` (the tip's x and y axes) a caller has the
+    /// whole tip rotation (z = x × y); with `K = 1` a tool axis. Costs one more 3×3 product
+    /// per joint and direction than [`tip_position`](Self::tip_position).
+    #[inline]
+    pub fn tip_position_directions<const K: usize>(
+        &self,
+        q: &[f64; N],
+        dirs: &[Vector3<f64>; K],
+    ) -> (Vector3<f64>, [Vector3<f64>; K]) {
+        let (sin, cos) = sin_cos_prefix(q, self.dof);
+        let mut v = self.tip_z.translation;
+        let mut d = dirs.map(|u| self.tip_z.rotation * u);
+        for i in (0..self.dof).rev() {
+            let link = &self.links[i];
+            if self.prismatic[i] {
+                v = link.transform_point(&Vector3::new(v.x, v.y, v.z + q[i]));
+                for u in &mut d {
+                    *u = link.rotation * *u;
+                }
+            } else {
+                let m = &link.rotation;
+                let (s, c) = (sin[i], cos[i]);
+                let a0 = m.column(0) * c + m.column(1) * s;
+                let a1 = m.column(1) * c - m.column(0) * s;
+                let a2 = m.column(2);
+                v = a0 * v.x + a1 * v.y + a2 * v.z + link.translation;
+                for u in &mut d {
+                    *u = a0 * u.x + a1 * u.y + a2 * u.z;
+                }
+            }
+        }
+        (v, d)
+    }
+
+    /// Tip pose (rotation, position) and the geometric Jacobian in the chain's base frame:
+    /// linear column `i` is `z_i × (p − p_i)` (revolute) or `z_i` (prismatic), angular column
+    /// `i` is `z_i` (revolute) or zero (prismatic). Writes `dof` columns of each.
+    pub fn pose_jacobian(
+        &self,
+        q: &[f64; N],
+        linear: &mut [Vector3<f64>; N],
+        angular: &mut [Vector3<f64>; N],
+    ) -> (Matrix3<f64>, Vector3<f64>) {
+        let n = self.dof;
+        let mut t = RigidTransform::IDENTITY;
+        let mut origins = [Vector3::zeros(); N];
+        for (i, (link, &prismatic)) in self.links[..n].iter().zip(&self.prismatic[..n]).enumerate()
+        {
+            t = t.compose(link);
+            origins[i] = t.translation;
+            angular[i] = t.rotation.column(2).into_owned();
+            t = t.compose(&joint_motion(prismatic, q[i]));
+        }
+        let tip = t.compose(&self.tip_z);
+        for i in 0..n {
+            let z = angular[i];
+            if self.prismatic[i] {
+                linear[i] = z;
+                angular[i] = Vector3::zeros();
+            } else {
+                linear[i] = z.cross(&(tip.translation - origins[i]));
+            }
+        }
+        (tip.rotation, tip.translation)
+    }
+}

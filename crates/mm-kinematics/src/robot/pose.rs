@@ -1,0 +1,111 @@
+//! World-frame orientation kinematics of the mobile manipulator: the tip rotation, tool axes
+//! and the 6-row Jacobian with its wheel columns.
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+use super::{MobileManipulator, RobotState};
+use crate::math::sin_cos;
+
+/// The world tip pose and its 6-row Jacobian: rows are linear velocity, then angular
+/// velocity; columns are the `dof` joints, then the left and right wheel speeds (per unit
+/// time, so `[v; ω] = J·[θ̇; φ̇_L; φ̇_R]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseJacobian<const N: usize> {
+    /// World tip position F(Θ), metres.
+    pub position: Vector3<f64>,
+    /// World tip rotation R(Θ).
+    pub rotation: Rotation3<f64>,
+    /// Linear columns of the joints (first `dof` used).
+    pub joint_linear: [Vector3<f64>; N],
+    /// Angular columns of the joints (first `dof` used).
+    pub joint_angular: [Vector3<f64>; N],
+    /// Linear columns of the left and right wheels.
+    pub wheel_linear: [Vector3<f64>; 2],
+    /// Angular columns of the left and right wheels (about world z).
+    pub wheel_angular: [Vector3<f64>; 2],
+}
+
+impl<const N: usize> MobileManipulator<N> {
+    #[inline(always)]
+    fn heading_rotation(state: &RobotState<N>) -> impl Fn(Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = sin_cos(state.cart.psi);
+        move |v: Vector3<f64>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+    }
+
+    /// World tip position (equal to [`forward`](Self::forward), bit for bit) and the `K`
+    /// tip-frame directions `dirs` in the world frame (see
+    /// [`SerialChain::tip_position_directions`](crate::SerialChain::tip_position_directions)).
+    #[inline]
+    pub fn forward_directions<const K: usize>(
+        &self,
+        state: &RobotState<N>,
+        dirs: &[Vector3<f64>; K],
+    ) -> (Vector3<f64>, [Vector3<f64>; K]) {
+        let (p, d) = self.mounted.tip_position_directions(&state.q, dirs);
+        let (s, c) = sin_cos(state.cart.psi);
+        // The same operations as `forward`, so the position agrees with it bit for bit.
+        let world = Vector3::new(
+            state.cart.x + c * p.x - s * p.y,
+            state.cart.y + s * p.x + c * p.y,
+            p.z,
+        );
+        (world, d.map(Self::heading_rotation(state)))
+    }
+
+    /// World tip position and rotation R(Θ), from the tip's x and y axes (z = x × y), in one
+    /// pass: cheaper than [`forward_pose`](Self::forward_pose).
+    #[inline]
+    pub fn forward_rotation(&self, state: &RobotState<N>) -> (Vector3<f64>, Rotation3<f64>) {
+        let (p, [x, y]) = self.forward_directions(state, &[Vector3::x(), Vector3::y()]);
+        let z = x.cross(&y);
+        (
+            p,
+            Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
+        )
+    }
+
+    /// The world tip pose and the 6-row Jacobian (see [`PoseJacobian`]); its linear rows equal
+    /// [`jacobian`](Self::jacobian).
+    pub fn pose_jacobian(&self, state: &RobotState<N>) -> PoseJacobian<N> {
+        let mut joint_linear = [Vector3::zeros(); N];
+        let mut joint_angular = [Vector3::zeros(); N];
+        let (r, p) = self
+            .mounted
+            .pose_jacobian(&state.q, &mut joint_linear, &mut joint_angular);
+        let rot = Self::heading_rotation(state);
+        for (l, a) in joint_linear
+            .iter_mut()
+            .zip(joint_angular.iter_mut())
+            .take(self.dof())
+        {
+            *l = rot(*l);
+            *a = rot(*a);
+        }
+        let position = Vector3::new(state.cart.x, state.cart.y, 0.0) + rot(p);
+        let world_r = Matrix3::from_columns(&[
+            rot(r.column(0).into_owned()),
+            rot(r.column(1).into_owned()),
+            rot(r.column(2).into_owned()),
+        ]);
+        // Wheel columns: per unit v the tip moves along the heading, per unit ω it moves by
+        // ẑ × (p − C) and turns about ẑ; v = r(φ̇_L + φ̇_R)/2, ω = r(φ̇_R − φ̇_L)/(2b).
+        let cart = self.cart();
+        let (s, c) = sin_cos(state.cart.psi);
+        let [cx, cy] = cart.axle_centre(state.cart);
+        let per_v = Vector3::new(c, s, 0.0);
+        let per_omega = Vector3::new(-(position.y - cy), position.x - cx, 0.0);
+        let rw = cart.wheel_radius;
+        let k = rw / (2.0 * cart.half_track);
+        PoseJacobian {
+            position,
+            rotation: Rotation3::from_matrix_unchecked(world_r),
+            joint_linear,
+            joint_angular,
+            wheel_linear: [
+                per_v * (0.5 * rw) - per_omega * k,
+                per_v * (0.5 * rw) + per_omega * k,
+            ],
+            wheel_angular: [Vector3::new(0.0, 0.0, -k), Vector3::new(0.0, 0.0, k)],
+        }
+    }
+}
