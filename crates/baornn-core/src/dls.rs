@@ -185,16 +185,23 @@ struct StepSetup<'a, const N: usize> {
     posture: Option<(&'a [f64; N], f64)>,
 }
 
+/// Joint and wheel-speed steps of one iteration.
+#[derive(Clone, Copy)]
+struct Step<const N: usize> {
+    joints: [f64; N],
+    wheels: [f64; 2],
+}
+
 /// Steps 2 and 4 of the module docs: the damped least-squares step with its active set, and
-/// the null-space posture step. Returns the joint and wheel-speed steps, or `None` when the
-/// system cannot be factored.
+/// the null-space posture step (zero without a posture task). Returns both, or `None` when
+/// the system cannot be factored.
 fn dls_step<const R: usize, const N: usize>(
     setup: &StepSetup<'_, N>,
     cols: &TaskColumns<R, N>,
     candidate: &RobotState<N>,
     wheel_now: [f64; 2],
     smallest: fn(&SMatrix<f64, R, R>) -> f64,
-) -> Option<([f64; N], [f64; 2])> {
+) -> Option<(Step<N>, Step<N>)> {
     let (p, m, ts, lim) = (setup.params, setup.m, setup.ts, setup.lim);
     let (lower, upper, wm) = (setup.lower, setup.upper, setup.wheel_metric);
     // Active set: a variable on a bound whose step points outward is dropped and the
@@ -260,6 +267,10 @@ fn dls_step<const R: usize, const N: usize>(
             break;
         }
     }
+    let mut secondary = Step {
+        joints: [0.0; N],
+        wheels: [0.0; 2],
+    };
     if let (Some((nominal, gain)), Some(chol)) = (setup.posture, factor) {
         // z − W·Jᵀ(J·W·Jᵀ + μ²I)⁻¹·J·z: the posture step the primary task does not see.
         let mut z = [0.0; N];
@@ -273,16 +284,47 @@ fn dls_step<const R: usize, const N: usize>(
         let y2 = chol.solve(&jz);
         for j in 0..m {
             if !frozen[j] {
-                step[j] += z[j] - cols.joints[j].dot(&y2);
+                secondary.joints[j] = z[j] - cols.joints[j].dot(&y2);
             }
         }
         for w in 0..2 {
             if !wheel_frozen[w] {
-                wheel_step[w] -= cols.wheels[w].dot(&y2) * wm / ts;
+                secondary.wheels[w] = -cols.wheels[w].dot(&y2) * wm / ts;
             }
         }
     }
-    Some((step, wheel_step))
+    let primary = Step {
+        joints: step,
+        wheels: wheel_step,
+    };
+    Some((primary, secondary))
+}
+
+/// The largest α ≤ 1 with `base + α·step` inside the tick's joint box and wheel limits.
+fn box_scale<const N: usize>(
+    setup: &StepSetup<'_, N>,
+    base_q: &[f64; N],
+    base_w: [f64; 2],
+    step: &Step<N>,
+) -> f64 {
+    let (lower, upper, lim) = (setup.lower, setup.upper, setup.lim);
+    let mut alpha: f64 = 1.0;
+    for j in 0..setup.m {
+        let (q, d) = (base_q[j], step.joints[j]);
+        if d > 0.0 && q + d > upper[j] {
+            alpha = alpha.min((upper[j] - q) / d);
+        } else if d < 0.0 && q + d < lower[j] {
+            alpha = alpha.min((lower[j] - q) / d);
+        }
+    }
+    for (w, dw) in base_w.into_iter().zip(step.wheels) {
+        if dw > 0.0 && w + dw > lim {
+            alpha = alpha.min((lim - w) / dw);
+        } else if dw < 0.0 && w + dw < -lim {
+            alpha = alpha.min((-lim - w) / dw);
+        }
+    }
+    alpha.max(0.0)
 }
 
 impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
@@ -317,13 +359,12 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
 
         let mut best = *current;
         let mut best_wheels = WheelSpeeds::default();
-        let mut g_best = problem.value(target, current, current);
+        let mut g_best = objective.task_value(robot, target, current, current);
         let g_start = g_best;
         let mut evaluations = 1u32;
 
         let mut candidate = *current;
         let mut wheels = WheelSpeeds::default();
-        let (lower, upper) = (set.joint_lower(), set.joint_upper());
         let mut iterations = 0;
         let mut cut = None;
         while iterations < p.iterations {
@@ -376,42 +417,39 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                 dls_step(&setup, &cols, &candidate, wheel_now, smallest_eigenvalue6)
             };
             evaluations += 1;
-            let Some((step, wheel_step)) = step else {
+            let Some((primary, secondary)) = step else {
                 break;
             };
 
             // The step is scaled as a whole to stay inside the tick's box and the wheel
             // limits: clipping entries one by one would turn it away from the descent
-            // direction, and a far target then stalls.
-            let mut alpha: f64 = 1.0;
-            for j in 0..m {
-                let q = candidate.q[j];
-                if step[j] > 0.0 && q + step[j] > upper[j] {
-                    alpha = alpha.min((upper[j] - q) / step[j]);
-                } else if step[j] < 0.0 && q + step[j] < lower[j] {
-                    alpha = alpha.min((lower[j] - q) / step[j]);
-                }
-            }
-            for (w, dw) in wheel_now.into_iter().zip(wheel_step) {
-                if dw > 0.0 && w + dw > lim {
-                    alpha = alpha.min((lim - w) / dw);
-                } else if dw < 0.0 && w + dw < -lim {
-                    alpha = alpha.min((-lim - w) / dw);
-                }
-            }
-            let alpha = alpha.max(0.0);
+            // direction, and a far target then stalls. The posture step is scaled on its
+            // own into what room is left, so it never shortens the primary step.
+            let alpha = box_scale(&setup, &candidate.q, wheel_now, &primary);
             let mut proposal = candidate;
-            for (q, dq) in proposal.q[..m].iter_mut().zip(&step[..m]) {
+            for (q, dq) in proposal.q[..m].iter_mut().zip(&primary.joints[..m]) {
                 *q += alpha * dq;
             }
+            let mut next = [
+                wheels.left + alpha * primary.wheels[0],
+                wheels.right + alpha * primary.wheels[1],
+            ];
+            if setup.posture.is_some() {
+                let beta = box_scale(&setup, &proposal.q, next, &secondary);
+                for (q, dq) in proposal.q[..m].iter_mut().zip(&secondary.joints[..m]) {
+                    *q += beta * dq;
+                }
+                next[0] += beta * secondary.wheels[0];
+                next[1] += beta * secondary.wheels[1];
+            }
             wheels = WheelSpeeds {
-                left: (wheels.left + alpha * wheel_step[0]).clamp(-lim, lim),
-                right: (wheels.right + alpha * wheel_step[1]).clamp(-lim, lim),
+                left: next[0].clamp(-lim, lim),
+                right: next[1].clamp(-lim, lim),
             };
             proposal.cart = cart.integrate(current.cart, wheels, ts);
             wheels = set.project(&mut proposal);
             candidate = proposal;
-            let g = problem.value(target, current, &candidate);
+            let g = objective.task_value(robot, target, current, &candidate);
             evaluations += 1;
             iterations += 1;
             if g < g_best {

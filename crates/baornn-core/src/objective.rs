@@ -102,6 +102,32 @@ pub fn rotation_angle(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
     libm::atan2(0.5 * sin_vec.norm(), 0.5 * (cos2 - 1.0))
 }
 
+/// The rotation vector log(R) (axis × angle), accurate near the identity (atan2 of the
+/// skew and trace parts, where an acos of the trace loses half the digits); near a half turn
+/// it falls back to the quaternion's axis.
+pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
+    let m = r.matrix();
+    let v = 0.5
+        * Vector3::new(
+            m[(2, 1)] - m[(1, 2)],
+            m[(0, 2)] - m[(2, 0)],
+            m[(1, 0)] - m[(0, 1)],
+        );
+    let c = 0.5 * (m.trace() - 1.0);
+    let s = v.norm();
+    if c > -0.9 {
+        let angle = libm::atan2(s, c);
+        // θ/sin θ → 1 at the identity.
+        if s < 1e-300 {
+            v
+        } else {
+            v * (angle / s)
+        }
+    } else {
+        UnitQuaternion::from_rotation_matrix(r).scaled_axis()
+    }
+}
+
 /// The angle between two unit vectors, radians in [0, π].
 #[inline]
 pub fn axis_angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -180,6 +206,18 @@ pub trait Residual<const N: usize>: Objective<N> {
     /// takes its 3-row path, the one it has always taken.
     fn position_only(&self) -> bool {
         false
+    }
+
+    /// The primary task's value alone (no posture or base term): what DLS keeps the best
+    /// iterate by and reports, since it handles those terms outside the rows.
+    fn task_value(
+        &self,
+        robot: &MobileManipulator<N>,
+        target: &Target,
+        from: &RobotState<N>,
+        state: &RobotState<N>,
+    ) -> f64 {
+        self.value(robot, target, from, state)
     }
 
     /// Nominal joints and the gain of the null-space posture task, if any.
@@ -292,9 +330,10 @@ fn nonnegative(v: f64, name: &'static str) -> Result<f64, CoreError> {
 }
 
 impl<const N: usize> TaskObjective<N> {
-    /// Default w_r, metres per radian: 0.1 m/rad makes 1 mrad weigh as 0.1 mm, about a
-    /// tool's length (chosen).
-    pub const DEFAULT_ROTATION_WEIGHT: f64 = 0.1;
+    /// Default w_r, metres per radian: 1 mrad weighs as 0.5 mm (chosen: along the paper's
+    /// circle with the tool down, DLS at 2 iterations settles to 0.6 mrad with 0.1 m/rad and
+    /// to under 0.01 mrad with 0.5 m/rad; `tests/tasks.rs`).
+    pub const DEFAULT_ROTATION_WEIGHT: f64 = 0.5;
 
     /// The position task (equal to [`TipPosition`], bit for bit).
     pub fn position() -> Self {
@@ -498,7 +537,7 @@ impl<const N: usize> Residual<N> for TaskObjective<N> {
             Task::Pose => {
                 // ω_err = log(R_target·Rᵀ), world frame: J_ang·Δ = ω_err turns R onto R_target.
                 let err = goal * pose.rotation.inverse();
-                let omega = UnitQuaternion::from_rotation_matrix(&err).scaled_axis();
+                let omega = rotation_log(&err);
                 for i in 0..3 {
                     rows.error[3 + i] = w * omega[i];
                     rows.select[(3 + i, 3 + i)] = w;
@@ -533,6 +572,21 @@ impl<const N: usize> Residual<N> for TaskObjective<N> {
             }
         }
         rows
+    }
+
+    fn task_value(
+        &self,
+        robot: &MobileManipulator<N>,
+        target: &Target,
+        from: &RobotState<N>,
+        state: &RobotState<N>,
+    ) -> f64 {
+        let primary = Self {
+            posture_weight: 0.0,
+            base_weight: 0.0,
+            ..*self
+        };
+        primary.value(robot, target, from, state)
     }
 
     fn position_only(&self) -> bool {
