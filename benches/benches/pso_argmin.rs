@@ -104,7 +104,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
         2.0,
     );
     let (current, target) = tracker.current();
-    let (current, target) = (*current, *target);
+    let (current, target) = (*current, target.position);
     let bounds = initial_box(&problem, &current);
 
     let params = PsoParams {

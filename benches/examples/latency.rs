@@ -113,9 +113,9 @@ impl Run {
         mut timed: impl FnMut(Duration),
     ) {
         for _ in 0..ticks {
-            let target = &self.targets[self.k];
+            let target = Target::from(self.targets[self.k]);
             let start = Instant::now();
-            let out = solver.tick(&self.problem, &self.state, target);
+            let out = solver.tick(&self.problem, &self.state, &target);
             let elapsed = start.elapsed();
             self.state = out.expect("tracking states stay valid").state;
             timed(elapsed);

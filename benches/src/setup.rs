@@ -171,13 +171,33 @@ pub enum AnySolver {
     Dls(Dls<7>),
 }
 
-impl TrackingSolver<7> for AnySolver {
+impl AnySolver {
+    /// Restarts the random stream (callable without naming the objective type).
+    pub fn reseed(&mut self, seed: u64) {
+        match self {
+            AnySolver::Baornn(s) => s.reseed(seed),
+            AnySolver::Pso(s) => s.reseed(seed),
+            AnySolver::Dls(s) => s.reseed(seed),
+        }
+    }
+
+    /// The solver's short name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            AnySolver::Baornn(s) => s.name(),
+            AnySolver::Pso(s) => s.name(),
+            AnySolver::Dls(s) => s.name(),
+        }
+    }
+}
+
+impl<O: Residual<7>> TrackingSolver<7, O> for AnySolver {
     #[inline]
     fn tick(
         &mut self,
-        problem: &TrackingProblem<7>,
+        problem: &TrackingProblem<7, O>,
         current: &RobotState<7>,
-        target: &Vector3<f64>,
+        target: &Target,
     ) -> Result<TickOutcome<7>, CoreError> {
         match self {
             AnySolver::Baornn(s) => s.tick(problem, current, target),
@@ -187,19 +207,11 @@ impl TrackingSolver<7> for AnySolver {
     }
 
     fn reseed(&mut self, seed: u64) {
-        match self {
-            AnySolver::Baornn(s) => s.reseed(seed),
-            AnySolver::Pso(s) => s.reseed(seed),
-            AnySolver::Dls(s) => s.reseed(seed),
-        }
+        AnySolver::reseed(self, seed);
     }
 
     fn name(&self) -> &'static str {
-        match self {
-            AnySolver::Baornn(s) => s.name(),
-            AnySolver::Pso(s) => s.name(),
-            AnySolver::Dls(s) => s.name(),
-        }
+        AnySolver::name(self)
     }
 }
 
@@ -228,28 +240,34 @@ pub fn run_track<S: TrackingSolver<7> + ?Sized>(
 ///
 /// The targets are computed up front: timing a tick should not time the trajectory.
 #[derive(Clone, Debug)]
-pub struct SteadyTracker<S> {
-    problem: TrackingProblem<7>,
+pub struct SteadyTracker<S, O = TipPosition> {
+    problem: TrackingProblem<7, O>,
     solver: S,
-    targets: Vec<Vector3<f64>>,
+    targets: Vec<Target>,
     first: usize,
     start: RobotState<7>,
     state: RobotState<7>,
     k: usize,
 }
 
-impl<S: TrackingSolver<7>> SteadyTracker<S> {
+impl<O: Objective<7>, S: TrackingSolver<7, O>> SteadyTracker<S, O> {
     /// Tracks `trajectory` with `solver` for `settle` seconds (at most 20).
-    pub fn new(
-        problem: TrackingProblem<7>,
+    pub fn new<T: Trajectory>(
+        problem: TrackingProblem<7, O>,
         mut solver: S,
-        trajectory: &PaperTrajectory,
+        trajectory: &T,
         settle: f64,
     ) -> Self {
         let options = TrackingOptions::default();
         let ticks = options.ticks(problem.ts());
         let targets: Vec<_> = (0..ticks)
-            .map(|k| trajectory.position((k + 1) as f64 * problem.ts()))
+            .map(|k| {
+                let t = (k + 1) as f64 * problem.ts();
+                Target {
+                    position: trajectory.position(t),
+                    rotation: trajectory.rotation(t),
+                }
+            })
             .collect();
         let settled = track(
             &problem,
@@ -292,12 +310,12 @@ impl<S: TrackingSolver<7>> SteadyTracker<S> {
     }
 
     /// The current state and the target of the next tick.
-    pub fn current(&self) -> (&RobotState<7>, &Vector3<f64>) {
+    pub fn current(&self) -> (&RobotState<7>, &Target) {
         (&self.state, &self.targets[self.k])
     }
 
     /// The problem.
-    pub fn problem(&self) -> &TrackingProblem<7> {
+    pub fn problem(&self) -> &TrackingProblem<7, O> {
         &self.problem
     }
 

@@ -102,6 +102,8 @@ class MobileManipulator:
     def cart(self) -> DiffDriveCart: ...
     def forward(self, state: ArrayLike) -> FloatArray:
         """World tip position (3,) of a state (m + 3,)."""
+    def jacobian(self, state: ArrayLike) -> FloatArray:
+        """6 × (2 + m) world Jacobian: rows linear then angular; wheel columns, then joints."""
     def forward_pose(self, state: ArrayLike) -> FloatArray:
         """World tip pose, 4×4."""
     def arm_forward(self, q: ArrayLike) -> FloatArray:
@@ -145,7 +147,14 @@ class Trajectory:
         b: ArrayLike | None = None,
     ) -> Trajectory: ...
     @staticmethod
-    def from_samples(t: ArrayLike, xyz: ArrayLike) -> Trajectory: ...
+    def from_samples(
+        t: ArrayLike, xyz: ArrayLike, rotations: ArrayLike | None = None
+    ) -> Trajectory:
+        """Samples (n,), (n, 3) and optional rotations (n, 3, 3), slerped."""
+    def with_rotation(self, rotation: ArrayLike) -> Trajectory:
+        """This path with a constant target orientation (3, 3)."""
+    def rotation(self, t: float) -> FloatArray | None:
+        """The target orientation (3, 3) at t, or None."""
     @overload
     def __call__(self, t: float) -> FloatArray: ...
     @overload
@@ -175,6 +184,14 @@ class StepResult:
     def iterations(self) -> int: ...
     @property
     def wheel_speeds(self) -> FloatArray: ...
+    @property
+    def joint_velocities(self) -> FloatArray: ...
+    @property
+    def status(
+        self,
+    ) -> Literal["converged", "improved", "no_progress", "evaluation_budget", "time_budget"]: ...
+    @property
+    def active_limits(self) -> list[Literal["joint_position", "joint_velocity", "wheel_saturation"]]: ...
 
 class Controller:
     """A tracking controller (see the class docstring at run time for every parameter)."""
@@ -190,8 +207,15 @@ class Controller:
         state: ArrayLike | None = None,
         **params: object,
     ) -> None: ...
-    def step(self, target: ArrayLike) -> StepResult: ...
-    def reset(self, state: ArrayLike | None = None) -> None: ...
+    def step(
+        self,
+        target: ArrayLike,
+        rotation: ArrayLike | None = None,
+        state: ArrayLike | None = None,
+    ) -> StepResult:
+        """One tick; state= is the measured state (the random stream continues)."""
+    def reset(self, state: ArrayLike | None = None, seed: int | None = None) -> None:
+        """Back to the initial state; reseeds with no arguments or when seed is given."""
     @property
     def state(self) -> FloatArray: ...
     @property
@@ -229,6 +253,14 @@ class Run:
     def objective(self) -> FloatArray: ...
     @property
     def wheel_speeds(self) -> FloatArray: ...
+    @property
+    def rotation_error(self) -> FloatArray: ...
+    @property
+    def tip_rotation(self) -> FloatArray: ...
+    @property
+    def joint_velocities(self) -> FloatArray: ...
+    @property
+    def status(self) -> list[str]: ...
     @property
     def evaluations(self) -> npt.NDArray[np.int64]: ...
     @property

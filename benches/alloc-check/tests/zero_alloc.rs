@@ -15,11 +15,13 @@ const TICKS: usize = 10_000;
 
 /// Allocations made by `ticks` ticks of `solver` along the circle from home (restarted every
 /// 20 s, as a long-running controller would be), counting from after construction.
-fn allocations_over_ticks<S: TrackingSolver<7>>(
-    problem: &TrackingProblem<7>,
+fn allocations_over_ticks<O: Objective<7>, S: TrackingSolver<7, O>>(
+    problem: &TrackingProblem<7, O>,
     solver: &mut S,
 ) -> u64 {
-    let circle = Circle::paper();
+    // The tool pointing down: the position task ignores it, the pose task needs it.
+    let down = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), 3.14159);
+    let circle = WithRotation::new(Circle::paper(), down).unwrap();
     let home = problem.robot().home();
     let mut state = home;
     let mut checksum = 0.0;
@@ -29,8 +31,12 @@ fn allocations_over_ticks<S: TrackingSolver<7>>(
         if tick_in_run == 0 {
             state = home;
         }
-        let target = circle.position((tick_in_run + 1) as f64 * problem.ts());
-        let out = solver.tick(problem, &state, &target.into()).unwrap();
+        let t = (tick_in_run + 1) as f64 * problem.ts();
+        let target = Target {
+            position: circle.position(t),
+            rotation: circle.rotation(t),
+        };
+        let out = solver.tick(problem, &state, &target).unwrap();
         state = out.state;
         checksum += out.objective;
     }
@@ -46,6 +52,24 @@ fn counter_sees_allocations() {
     let v = std::hint::black_box(vec![1u8; 64]);
     assert_eq!(CountingAllocator::allocations() - before, 1);
     drop(v);
+}
+
+#[test]
+fn pose_task_ticks_do_not_allocate() {
+    let objective = TaskObjective::<7>::pose()
+        .with_posture([0.0, 1.3, -1.7, -0.3, -2.2, -0.4, 0.6], 0.05)
+        .unwrap();
+    let problem = TrackingProblem::new(iiwa14::<7>(), 0.01)
+        .unwrap()
+        .with_objective(objective);
+    let mut dls = Dls::<7>::new(DlsParams {
+        iterations: 2,
+        ..DlsParams::default()
+    })
+    .unwrap();
+    assert_eq!(allocations_over_ticks(&problem, &mut dls), 0);
+    let mut baornn = Baornn::<7>::new(BaornnParams::paper(), 1).unwrap();
+    assert_eq!(allocations_over_ticks(&problem, &mut baornn), 0);
 }
 
 #[test]

@@ -35,11 +35,12 @@ fn exercise() -> f64 {
     tip.x + tip.y + tip.z + pose.x + back.left
 }
 
-/// One tick of each solver on the paper's circle, from home.
+/// One tick of each solver on the paper's circle, from home, and a DLS tick of the pose
+/// task (its 6 × 6 algebra included).
 #[cfg(feature = "solvers")]
 fn solvers() -> f64 {
-    use baornn_core::{Baornn, BaornnParams, Circle, Pso, PsoParams, TrackingProblem};
-    use baornn_core::{TrackingSolver, Trajectory};
+    use baornn_core::{Baornn, BaornnParams, Circle, Dls, DlsParams, Pso, PsoParams};
+    use baornn_core::{Target, TaskObjective, TrackingProblem, TrackingSolver, Trajectory};
 
     let Ok(problem) = TrackingProblem::paper(iiwa14::<7>(), black_box(0.01)) else {
         return f64::NAN;
@@ -54,6 +55,17 @@ fn solvers() -> f64 {
     }
     if let Ok(mut pso) = Pso::<7, 100>::new(PsoParams::default(), black_box(42)) {
         if let Ok(out) = pso.tick(&problem, &start, &target.into()) {
+            total += out.objective;
+        }
+    }
+    let pose = problem.clone().with_objective(TaskObjective::<7>::pose());
+    let goal = Target {
+        position: target,
+        // The tip's own orientation at home: a rotation without naming nalgebra here.
+        rotation: Some(problem.robot().forward_rotation(&black_box(start)).1),
+    };
+    if let Ok(mut dls) = Dls::<7>::new(DlsParams::default()) {
+        if let Ok(out) = dls.tick(&pose, &start, &goal) {
             total += out.objective;
         }
     }

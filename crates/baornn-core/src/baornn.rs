@@ -161,6 +161,17 @@ impl<const N: usize> Baornn<N> {
         })
     }
 
+    /// Restarts the random stream from `seed` (as [`TrackingSolver::reseed`], callable
+    /// without naming the objective type).
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    }
+
+    /// "baornn" (as [`TrackingSolver::name`]).
+    pub fn name(&self) -> &'static str {
+        "baornn"
+    }
+
     /// The parameters.
     pub fn params(&self) -> &BaornnParams {
         &self.params
@@ -256,10 +267,10 @@ impl<const N: usize, O: Objective<N>> TrackingSolver<N, O> for Baornn<N> {
     }
 
     fn reseed(&mut self, seed: u64) {
-        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        Self::reseed(self, seed);
     }
 
     fn name(&self) -> &'static str {
-        "baornn"
+        Self::name(self)
     }
 }

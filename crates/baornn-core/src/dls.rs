@@ -134,6 +134,14 @@ impl<const N: usize> Dls<N> {
         Ok(Self { params, clock })
     }
 
+    /// Does nothing: DLS draws no random numbers (as [`TrackingSolver::reseed`]).
+    pub fn reseed(&mut self, _seed: u64) {}
+
+    /// "dls" (as [`TrackingSolver::name`]).
+    pub fn name(&self) -> &'static str {
+        "dls"
+    }
+
     /// The parameters.
     pub fn params(&self) -> &DlsParams {
         &self.params

@@ -194,6 +194,17 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         })
     }
 
+    /// Restarts the random stream from `seed` (as [`TrackingSolver::reseed`], callable
+    /// without naming the objective type).
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    }
+
+    /// "pso" (as [`TrackingSolver::name`]).
+    pub fn name(&self) -> &'static str {
+        "pso"
+    }
+
     /// The parameters.
     pub fn params(&self) -> &PsoParams {
         &self.params
@@ -448,10 +459,10 @@ impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for P
     }
 
     fn reseed(&mut self, seed: u64) {
-        self.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        Self::reseed(self, seed);
     }
 
     fn name(&self) -> &'static str {
-        "pso"
+        Self::name(self)
     }
 }

@@ -4,16 +4,17 @@
 
 use std::time::Instant;
 
-use baornn_core::{MetricsAccumulator, TickRecord, TrackingOptions, TrackingProblem};
+use baornn_core::objective::checked_rotation;
+use baornn_core::{MetricsAccumulator, Target, TickRecord, TickStatus, TrackingOptions};
 use mm_kinematics::RobotState;
-use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::args::{array1, array2, finite, read_vector, value_error};
+use crate::args::{array1, array2, finite, read_matrix, read_vector, value_error};
 use crate::robot::{flat_state, PyMobileManipulator, CAPACITY};
-use crate::solver::{core_error, Solver, SolverConfig};
+use crate::solver::{core_error, extract_seed, Problem, Solver, SolverConfig};
 use crate::trajectory::PyTrajectory;
 
 type State = RobotState<CAPACITY>;
@@ -38,6 +39,21 @@ pub struct PyStepResult {
     #[pyo3(get)]
     iterations: u32,
     wheels: [f64; 2],
+    joint_velocities: [f64; CAPACITY],
+    tick_status: TickStatus,
+}
+
+/// The names of the active limits of a tick, as `StepResult.active_limits` lists them.
+pub(crate) fn limit_names(status: &TickStatus) -> Vec<&'static str> {
+    let l = status.limits;
+    [
+        (l.joint_position, "joint_position"),
+        (l.joint_velocity, "joint_velocity"),
+        (l.wheel_saturation, "wheel_saturation"),
+    ]
+    .into_iter()
+    .filter_map(|(on, name)| on.then_some(name))
+    .collect()
 }
 
 #[pymethods]
@@ -61,6 +77,26 @@ impl PyStepResult {
         array1(py, &self.wheels)
     }
 
+    /// Joint velocity commands (θ_{k+1} − θ_k)/Ts (m,), rad/s.
+    #[getter]
+    fn joint_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, &self.joint_velocities[..self.dof])
+    }
+
+    /// Why the tick stopped: "converged" (objective within the problem's tolerance,
+    /// 1e-4 m), "improved", "no_progress", "evaluation_budget" or "time_budget".
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.tick_status.exit.as_str()
+    }
+
+    /// The limits active at the new state: any of "joint_position", "joint_velocity",
+    /// "wheel_saturation".
+    #[getter]
+    fn active_limits(&self) -> Vec<&'static str> {
+        limit_names(&self.tick_status)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "StepResult(objective={}, evaluations={}, iterations={})",
@@ -82,13 +118,22 @@ impl PyStepResult {
 /// `max_evaluations`; PSO `swarm_size`, `max_iterations`, `inertia_min`, `inertia_max`,
 /// `self_weight`, `social_weight`, `min_neighbors_fraction`, `stall_iterations`,
 /// `function_tolerance`; DLS `damping`, `min_damping`, `singular_threshold`,
-/// `max_error_step`; all `joint_velocity_limits` (bool, overrides the preset). `state`
-/// is the initial state (default `robot.home()`).
+/// `max_error_step`; all `joint_velocity_limits` (bool, overrides the preset) and
+/// `max_duration` (seconds per tick; a time budget makes runs machine-dependent, no longer
+/// reproducible bit for bit). `state` is the initial state (default `robot.home()`).
+///
+/// The objective: `task` is "position" (default: g = ‖x_r − F(Θ)‖, the paper's, bit for
+/// bit), "pose" (plus `rotation_weight`·angle of R_targetᵀR, metres per radian, default 0.5)
+/// or "axis" (the tool `axis`, default the tip's z, aligned with R_target·axis, free about
+/// it); `posture` (m nominal joints) with `posture_weight` (m/rad; DLS uses it as the gain
+/// of a null-space task) and `base_weight` (a weight on base motion against arm motion)
+/// add to it as g = √(e_p² + (w_r e_r)² + (w_q e_q)² + (w_b e_b)²). The pose and axis tasks
+/// need a target rotation: `step(target, rotation=R)` or a trajectory `with_rotation`.
 #[pyclass(name = "Controller", module = "baornn")]
 pub struct PyController {
     robot: Py<PyMobileManipulator>,
     config: SolverConfig,
-    problem: TrackingProblem<CAPACITY>,
+    problem: Problem,
     solver: Solver,
     initial: State,
     state: State,
@@ -100,12 +145,12 @@ impl PyController {
         self.problem.robot().dof()
     }
 
-    /// One tick toward `target`; changes nothing on error.
-    fn tick(&mut self, target: &Vector3<f64>) -> PyResult<PyStepResult> {
+    /// One tick toward `target` from `from`; changes nothing on error.
+    fn tick(&mut self, target: &Target, from: State) -> PyResult<PyStepResult> {
         let out = self
             .solver
             .as_dyn()
-            .tick(&self.problem, &self.state, target)
+            .tick(&self.problem, &from, target)
             .map_err(|e| core_error("target", e))?;
         self.state = out.state;
         self.ticks += 1;
@@ -117,14 +162,29 @@ impl PyController {
             evaluations: out.evaluations,
             iterations: out.iterations,
             wheels: [out.wheel_speeds.left, out.wheel_speeds.right],
+            joint_velocities: out.joint_velocities,
+            tick_status: out.status,
         })
     }
+}
+
+/// Reads a rotation matrix (3, 3): finite, orthonormal within 1e-6, determinant +1.
+pub(crate) fn read_rotation(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Rotation3<f64>> {
+    let (rows, flat) = read_matrix(obj, name, 3)?;
+    if rows != 3 {
+        return Err(value_error(
+            name,
+            format!("expected shape (3, 3), got ({rows}, 3)"),
+        ));
+    }
+    let m = Matrix3::from_row_slice(&flat);
+    checked_rotation(&m).map_err(|e| value_error(name, e))
 }
 
 /// A checked initial state for `robot` under `problem` (finite, joints within limits).
 fn initial_state(
     robot: &PyMobileManipulator,
-    problem: &TrackingProblem<CAPACITY>,
+    problem: &Problem,
     state: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<State> {
     match state.filter(|s| !s.is_none()) {
@@ -172,26 +232,70 @@ impl PyController {
         })
     }
 
-    /// One control tick toward `target` (3,): picks the next state, makes it the current
-    /// one and returns a `StepResult`. On bad input nothing changes.
-    fn step(&mut self, target: &Bound<'_, PyAny>) -> PyResult<PyStepResult> {
+    /// One control tick toward `target` (3,), with an optional target `rotation` (3, 3)
+    /// (needed by the "pose" and "axis" tasks): picks the next state, makes it the current
+    /// one and returns a `StepResult`. With `state=` (the measured state, m + 3) the tick
+    /// starts from it instead of the last result, and the random stream simply continues
+    /// (a closed loop). On bad input nothing changes.
+    #[pyo3(signature = (target, rotation=None, state=None))]
+    fn step(
+        &mut self,
+        target: &Bound<'_, PyAny>,
+        rotation: Option<&Bound<'_, PyAny>>,
+        state: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyStepResult> {
         let mut t = [0.0; 3];
         read_vector(target, "target", &mut t)?;
-        self.tick(&Vector3::from(t))
+        let rotation = match rotation.filter(|r| !r.is_none()) {
+            Some(r) => Some(read_rotation(r, "rotation")?),
+            None => None,
+        };
+        let from = match state.filter(|s| !s.is_none()) {
+            Some(s) => {
+                let s = self.robot.get().read_state(s, "state")?;
+                self.problem
+                    .check_state(&s)
+                    .map_err(|e| value_error("state", e))?;
+                s
+            }
+            None => self.state,
+        };
+        let goal = Target {
+            position: Vector3::from(t),
+            rotation,
+        };
+        self.tick(&goal, from)
     }
 
-    /// Back to the initial state with the random stream restarted from the seed, so that
-    /// the same targets give the same run again. A `state` given here becomes the initial
-    /// state from now on.
-    #[pyo3(signature = (state=None))]
-    fn reset(&mut self, state: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    /// Back to the initial state. Without arguments the random stream restarts from the
+    /// configured seed, so that the same targets give the same run again. A `state` given
+    /// here becomes the initial state from now on and does not reseed unless `seed` is
+    /// given; a `seed` reseeds the random stream (and becomes the configured seed).
+    #[pyo3(signature = (state=None, seed=None))]
+    fn reset(
+        &mut self,
+        state: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let robot = self.robot.get();
         let new = initial_state(robot, &self.problem, state)?;
-        if state.is_some_and(|s| !s.is_none()) {
+        let seed = seed
+            .filter(|s| !s.is_none())
+            .map(extract_seed)
+            .transpose()?;
+        let state_given = state.is_some_and(|s| !s.is_none());
+        if state_given {
             self.initial = new;
         }
         self.state = self.initial;
-        self.solver.as_dyn().reseed(self.config.seed);
+        match (seed, state_given) {
+            (Some(s), _) => {
+                self.config.seed = s;
+                self.solver.as_dyn().reseed(s);
+            }
+            (None, false) => self.solver.as_dyn().reseed(self.config.seed),
+            (None, true) => {}
+        }
         self.ticks = 0;
         Ok(())
     }
@@ -251,7 +355,7 @@ impl PyController {
     fn _timed_steps(&mut self, target: &Bound<'_, PyAny>, n: u32) -> PyResult<f64> {
         let mut t = [0.0; 3];
         read_vector(target, "target", &mut t)?;
-        let target = Vector3::from(t);
+        let target = Target::from(Vector3::from(t));
         let start = Instant::now();
         for _ in 0..n {
             let out = self
@@ -392,6 +496,45 @@ impl PyRun {
     fn objective<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let v: Vec<f64> = self.records.iter().map(|r| r.objective).collect();
         PyArray1::from_vec(py, v)
+    }
+
+    /// Orientation error per tick (n,), radians: the angle of R_targetᵀR for "position" and
+    /// "pose", the angle between the tool axes for "axis"; 0 where the target has no rotation.
+    #[getter]
+    fn rotation_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let v: Vec<f64> = self.records.iter().map(|r| r.rotation_error).collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// World tip rotations R(Θ_{k+1}) per tick (n, 3, 3).
+    #[getter]
+    fn tip_rotation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let flat: Vec<f64> = self
+            .records
+            .iter()
+            .flat_map(|r| crate::trajectory::rotation_rows(&r.tip_rotation))
+            .collect();
+        Ok(PyArray1::from_vec(py, flat)
+            .reshape([self.records.len(), 3, 3])?
+            .into_any())
+    }
+
+    /// Joint velocity commands per tick (n, m), rad/s.
+    #[getter]
+    fn joint_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let dof = self.dof;
+        self.column(py, dof, |r, out| {
+            out.extend_from_slice(&r.joint_velocities[..dof])
+        })
+    }
+
+    /// Exit reason per tick (see `StepResult.status`).
+    #[getter]
+    fn status(&self) -> Vec<&'static str> {
+        self.records
+            .iter()
+            .map(|r| r.status.exit.as_str())
+            .collect()
     }
 
     /// Wheel speeds (left, right) per tick (n, 2), rad/s.

@@ -422,6 +422,30 @@ impl PyMobileManipulator {
         homogeneous(py, self.inner.forward_pose(&s))
     }
 
+    /// The 6 × (2 + m) world Jacobian of the tip at a state: rows are the linear velocity
+    /// (3) then the angular velocity (3); columns are the base's commands (the left and
+    /// right wheel speeds, rad/s), then the m joints, so that [v; ω] = J·[φ̇_L, φ̇_R, θ̇].
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        state: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let s = self.read_state(state, "state")?;
+        let j = self.inner.pose_jacobian(&s);
+        let dof = self.inner.dof();
+        let cols: Vec<(Vector3<f64>, Vector3<f64>)> = (0..2)
+            .map(|w| (j.wheel_linear[w], j.wheel_angular[w]))
+            .chain((0..dof).map(|k| (j.joint_linear[k], j.joint_angular[k])))
+            .collect();
+        let mut flat = Vec::with_capacity(6 * cols.len());
+        for row in 0..6 {
+            for (lin, ang) in &cols {
+                flat.push(if row < 3 { lin[row] } else { ang[row - 3] });
+            }
+        }
+        array2(py, 6, cols.len(), flat)
+    }
+
     /// Arm tip position f(q) (3,) in the arm's base frame for joint positions q (m,).
     fn arm_forward<'py>(
         &self,

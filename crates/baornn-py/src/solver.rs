@@ -3,13 +3,14 @@
 
 use baornn_core::{
     Baornn, BaornnParams, CoreError, Dls, DlsParams, IterationScaling, Pso, PsoParams, StepRule,
-    TrackingProblem, TrackingSolver,
+    Task, TaskObjective, TrackingProblem, TrackingSolver,
 };
 use mm_kinematics::MobileManipulator;
+use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use crate::args::{positive, type_error, value_error};
+use crate::args::{positive, read_any_vector, read_vector, type_error, value_error};
 use crate::robot::CAPACITY;
 
 /// Particle capacity of the Python PSO: MATLAB's default swarm is at most 100, and a larger
@@ -19,7 +20,38 @@ pub const SWARM_CAPACITY: usize = 128;
 /// The solvers `solver=` accepts: the paper's method, its reference, and a Jacobian baseline.
 pub const SOLVERS: [&str; 3] = ["baornn", "pso", "dls"];
 
-const COMMON_PARAMS: [&str; 1] = ["joint_velocity_limits"];
+const COMMON_PARAMS: [&str; 8] = [
+    "joint_velocity_limits",
+    "task",
+    "rotation_weight",
+    "axis",
+    "posture",
+    "posture_weight",
+    "base_weight",
+    "max_duration",
+];
+
+/// The tasks `task=` accepts.
+pub const TASKS: [&str; 3] = ["position", "pose", "axis"];
+
+/// The objective of a Python problem: the position task is [`TipPosition`]'s g bit for bit.
+///
+/// [`TipPosition`]: baornn_core::TipPosition
+pub(crate) type Objective = TaskObjective<CAPACITY>;
+
+/// The problem every Python solver runs on.
+pub(crate) type Problem = TrackingProblem<CAPACITY, Objective>;
+
+/// Objective keywords, checked when read; the posture's length is checked against the robot.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ObjectiveArgs {
+    task: Task,
+    rotation_weight: Option<f64>,
+    axis: Option<[f64; 3]>,
+    posture: Option<Vec<f64>>,
+    posture_weight: f64,
+    base_weight: f64,
+}
 const BAORNN_PARAMS: [&str; 5] = [
     "kappa",
     "c2",
@@ -75,6 +107,7 @@ pub(crate) struct SolverConfig {
     pub baornn: BaornnParams,
     pub pso: PsoParams,
     pub dls: DlsParams,
+    pub objective: ObjectiveArgs,
 }
 
 /// A built solver.
@@ -86,7 +119,7 @@ pub(crate) enum Solver {
 }
 
 impl Solver {
-    pub(crate) fn as_dyn(&mut self) -> &mut dyn TrackingSolver<CAPACITY> {
+    pub(crate) fn as_dyn(&mut self) -> &mut dyn TrackingSolver<CAPACITY, Objective> {
         match self {
             Solver::Baornn(s) => s,
             Solver::Pso(s) => s.as_mut(),
@@ -187,6 +220,7 @@ impl SolverConfig {
             baornn: BaornnParams::paper(),
             pso: PsoParams::default(),
             dls: DlsParams::default(),
+            objective: ObjectiveArgs::default(),
         };
         if let Some(it) = iterations.filter(|it| !it.is_none()) {
             let n = extract_u32(it, "iterations")?;
@@ -221,6 +255,54 @@ impl SolverConfig {
             }
             let none = value.is_none();
             match name {
+                "task" => {
+                    self.objective.task = match extract_str(&value, name)?.as_str() {
+                        "position" => Task::Position,
+                        "pose" => Task::Pose,
+                        "axis" => Task::Axis,
+                        other => {
+                            return Err(value_error(
+                                name,
+                                format!("unknown task {other:?} (known: {})", TASKS.join(", ")),
+                            ))
+                        }
+                    }
+                }
+                "rotation_weight" | "posture_weight" | "base_weight" if !none => {
+                    let w = extract_f64(&value, name)?;
+                    if !(w.is_finite() && w >= 0.0) {
+                        return Err(value_error(
+                            name,
+                            format!("must be finite and >= 0, got {w}"),
+                        ));
+                    }
+                    match name {
+                        "rotation_weight" => self.objective.rotation_weight = Some(w),
+                        "posture_weight" => self.objective.posture_weight = w,
+                        _ => self.objective.base_weight = w,
+                    }
+                }
+                "axis" if !none => {
+                    let mut a = [0.0; 3];
+                    read_vector(&value, name, &mut a)?;
+                    if Vector3::from(a).norm() < 1e-12 {
+                        return Err(value_error(name, "must be a non-zero vector"));
+                    }
+                    self.objective.axis = Some(a);
+                }
+                "posture" if !none => self.objective.posture = Some(read_any_vector(&value, name)?),
+                "max_duration" if !none => {
+                    let d = extract_f64(&value, name)?;
+                    if !(d.is_finite() && d > 0.0) {
+                        return Err(value_error(name, format!("must be > 0 seconds, got {d}")));
+                    }
+                    let d = Some(std::time::Duration::from_secs_f64(d));
+                    self.baornn.max_duration = d;
+                    self.pso.max_duration = d;
+                    self.dls.max_duration = d;
+                }
+                "rotation_weight" | "posture_weight" | "base_weight" | "axis" | "posture"
+                | "max_duration" => {}
                 "joint_velocity_limits" => {
                     self.joint_velocity_limits = value
                         .extract::<bool>()
@@ -314,13 +396,46 @@ impl SolverConfig {
     }
 
     /// The tracking problem for `robot`.
-    pub(crate) fn problem(
-        &self,
-        robot: &MobileManipulator<CAPACITY>,
-    ) -> PyResult<TrackingProblem<CAPACITY>> {
+    pub(crate) fn problem(&self, robot: &MobileManipulator<CAPACITY>) -> PyResult<Problem> {
         let problem =
             TrackingProblem::new(robot.clone(), self.ts).map_err(|e| core_error("ts", e))?;
-        Ok(problem.with_joint_velocity_limits(self.joint_velocity_limits))
+        let a = &self.objective;
+        let mut o = Objective::default().with_task(a.task);
+        if let Some(w) = a.rotation_weight {
+            o = o
+                .with_rotation_weight(w)
+                .map_err(|e| core_error("rotation_weight", e))?;
+        }
+        if let Some(axis) = a.axis {
+            o = o
+                .with_tool_axis(Vector3::from(axis))
+                .map_err(|e| core_error("axis", e))?;
+        }
+        if let Some(p) = &a.posture {
+            let dof = robot.dof();
+            if p.len() != dof {
+                return Err(value_error(
+                    "posture",
+                    format!("expected {dof} joint values, got {}", p.len()),
+                ));
+            }
+            let mut nominal = [0.0; CAPACITY];
+            nominal[..dof].copy_from_slice(p);
+            o = o
+                .with_posture(nominal, a.posture_weight)
+                .map_err(|e| core_error("posture", e))?;
+        } else if a.posture_weight > 0.0 {
+            return Err(value_error(
+                "posture_weight",
+                "needs posture= (the nominal joints)",
+            ));
+        }
+        o = o
+            .with_base_weight(a.base_weight)
+            .map_err(|e| core_error("base_weight", e))?;
+        Ok(problem
+            .with_joint_velocity_limits(self.joint_velocity_limits)
+            .with_objective(o))
     }
 
     /// A fresh solver seeded with `self.seed`.

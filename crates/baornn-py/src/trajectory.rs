@@ -1,13 +1,14 @@
 //! `Trajectory`: the reference paths of `baornn_core::trajectory`, evaluated from Python or
 //! handed whole to the Rust tracking loop.
 
-use baornn_core::{Circle, PiecewiseLinear, Rectangle, Rhodonea, Trajectory};
-use nalgebra::Vector3;
-use numpy::PyArray1;
+use baornn_core::{Circle, PiecewiseLinear, Rectangle, Rhodonea, Trajectory, WithRotation};
+use nalgebra::{Rotation3, Vector3};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args::{array1, array2, finite, read_any_vector, read_matrix, read_vector, value_error};
+use crate::controller::read_rotation;
 use crate::solver::core_error;
 
 #[derive(Clone, Debug)]
@@ -15,21 +16,50 @@ pub(crate) enum Path {
     Circle(Circle),
     Rectangle(Rectangle),
     Rhodonea(Rhodonea),
-    Samples { t: Vec<f64>, xyz: Vec<[f64; 3]> },
+    Samples {
+        t: Vec<f64>,
+        xyz: Vec<[f64; 3]>,
+        rotations: Option<Vec<Rotation3<f64>>>,
+    },
+    /// Another path with a constant orientation.
+    Rotated(Box<Path>, Rotation3<f64>),
 }
 
 impl Path {
     /// Runs `f` on the path as a core `Trajectory`. Sample paths are checked once here, not
     /// at every evaluation.
     pub(crate) fn with<R>(&self, f: impl FnOnce(&dyn Trajectory) -> R) -> PyResult<R> {
+        match self {
+            // `with_rotation` never nests a rotation, so one level is all there is.
+            Path::Rotated(inner, r) => inner.with_rotation(Some(*r), f),
+            other => other.with_rotation(None, f),
+        }
+    }
+
+    fn with_rotation<R>(
+        &self,
+        rotation: Option<Rotation3<f64>>,
+        f: impl FnOnce(&dyn Trajectory) -> R,
+    ) -> PyResult<R> {
+        let run = |tr: &dyn Trajectory| match rotation {
+            // Checked when the path was built.
+            Some(r) => f(&WithRotation::new(tr, r).expect("a checked rotation")),
+            None => f(tr),
+        };
         Ok(match self {
-            Path::Circle(c) => f(c),
-            Path::Rectangle(r) => f(r),
-            Path::Rhodonea(r) => f(r),
-            Path::Samples { t, xyz } => {
-                let p = PiecewiseLinear::new(t, xyz).map_err(|e| core_error("xyz", e))?;
-                f(&p)
+            Path::Circle(c) => run(c),
+            Path::Rectangle(r) => run(r),
+            Path::Rhodonea(r) => run(r),
+            Path::Samples { t, xyz, rotations } => {
+                let mut p = PiecewiseLinear::new(t, xyz).map_err(|e| core_error("xyz", e))?;
+                if let Some(r) = rotations {
+                    p = p
+                        .with_rotations(r)
+                        .map_err(|e| core_error("rotations", e))?;
+                }
+                run(&p)
             }
+            Path::Rotated(..) => unreachable!("a rotation is not nested"),
         })
     }
 
@@ -39,8 +69,15 @@ impl Path {
             Path::Rectangle(_) => "rectangle",
             Path::Rhodonea(_) => "rhodonea",
             Path::Samples { .. } => "samples",
+            Path::Rotated(inner, _) => inner.kind(),
         }
     }
+}
+
+/// Row-major (3, 3) entries of a rotation.
+pub(crate) fn rotation_rows(r: &Rotation3<f64>) -> Vec<f64> {
+    let m = r.matrix();
+    (0..9).map(|k| m[(k / 3, k % 3)]).collect()
 }
 
 /// A reference path x_r(t) of the end effector (world frame, metres, t in seconds).
@@ -167,8 +204,15 @@ impl PyTrajectory {
 
     /// Linear interpolation through samples: times `t` (n,), strictly increasing, and points
     /// `xyz` (n, 3); held at the first point before `t[0]` and at the last after `t[-1]`.
+    /// `rotations` (n, 3, 3), if given, are the target orientations at the samples,
+    /// interpolated on SO(3) (slerp); each must be orthonormal within 1e-6 with det +1.
     #[staticmethod]
-    fn from_samples(t: &Bound<'_, PyAny>, xyz: &Bound<'_, PyAny>) -> PyResult<Self> {
+    #[pyo3(signature = (t, xyz, rotations=None))]
+    fn from_samples(
+        t: &Bound<'_, PyAny>,
+        xyz: &Bound<'_, PyAny>,
+        rotations: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let t = read_any_vector(t, "t")?;
         let (rows, flat) = read_matrix(xyz, "xyz", 3)?;
         if rows != t.len() {
@@ -183,9 +227,53 @@ impl PyTrajectory {
         let xyz: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
         // Checked now, so that a bad sample set fails here rather than at the first call.
         PiecewiseLinear::new(&t, &xyz).map_err(|e| core_error("t", e))?;
+        let rotations = match rotations.filter(|r| !r.is_none()) {
+            None => None,
+            Some(r) => {
+                let len = r.len().map_err(|_| {
+                    value_error("rotations", "expected an array of shape (n, 3, 3)")
+                })?;
+                if len != t.len() {
+                    return Err(value_error(
+                        "rotations",
+                        format!("expected {} rotations (one per time), got {len}", t.len()),
+                    ));
+                }
+                let mut out = Vec::with_capacity(len);
+                for i in 0..len {
+                    let m = r.get_item(i)?;
+                    out.push(read_rotation(&m, &format!("rotations[{i}]"))?);
+                }
+                Some(out)
+            }
+        };
         Ok(Self {
-            path: Path::Samples { t, xyz },
+            path: Path::Samples { t, xyz, rotations },
         })
+    }
+
+    /// This path with the constant target orientation `rotation` (3, 3) (orthonormal
+    /// within 1e-6, det +1), e.g. for the "pose" and "axis" tasks.
+    fn with_rotation(&self, rotation: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let r = read_rotation(rotation, "rotation")?;
+        let inner = match &self.path {
+            Path::Rotated(inner, _) => inner.clone(),
+            other => Box::new(other.clone()),
+        };
+        Ok(Self {
+            path: Path::Rotated(inner, r),
+        })
+    }
+
+    /// The target orientation at time `t` (3, 3), or None when the path has none.
+    fn rotation<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let t = finite("t", t)?;
+        match self.path.with(|tr| tr.rotation(t))? {
+            None => Ok(None),
+            Some(r) => Ok(Some(
+                array1(py, &rotation_rows(&r)).reshape([3, 3])?.into_any(),
+            )),
+        }
     }
 
     /// The path at time `t`: a float gives (3,), a 1-D array of times gives (n, 3).
@@ -217,6 +305,10 @@ impl PyTrajectory {
             Path::Rectangle(r) => Some(r.period),
             Path::Rhodonea(r) => r.period,
             Path::Samples { t, .. } => Some(t[t.len() - 1] - t[0]),
+            Path::Rotated(inner, _) => Self {
+                path: (**inner).clone(),
+            }
+            .period(),
         }
     }
 
@@ -225,7 +317,14 @@ impl PyTrajectory {
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let arr = |v: &Vector3<f64>| -> Bound<'py, PyArray1<f64>> { array1(py, &v3(v)) };
-        match &self.path {
+        let path = match &self.path {
+            Path::Rotated(inner, r) => {
+                d.set_item("rotation", array1(py, &rotation_rows(r)).reshape([3, 3])?)?;
+                inner.as_ref()
+            }
+            other => other,
+        };
+        match path {
             Path::Circle(c) => {
                 d.set_item("center", arr(&c.center))?;
                 d.set_item("radius", c.radius)?;
@@ -247,17 +346,33 @@ impl PyTrajectory {
                 d.set_item("a", arr(&r.a))?;
                 d.set_item("b", arr(&r.b))?;
             }
-            Path::Samples { t, xyz } => {
+            Path::Samples { t, xyz, rotations } => {
                 d.set_item("t", array1(py, t))?;
                 let flat: Vec<f64> = xyz.iter().flatten().copied().collect();
                 d.set_item("xyz", array2(py, xyz.len(), 3, flat)?)?;
+                if let Some(r) = rotations {
+                    let flat: Vec<f64> = r.iter().flat_map(rotation_rows).collect();
+                    d.set_item("rotations", array1(py, &flat).reshape([r.len(), 3, 3])?)?;
+                }
             }
+            Path::Rotated(..) => unreachable!("a rotation is not nested"),
         }
         Ok(d)
     }
 
     fn __repr__(&self) -> String {
         match &self.path {
+            Path::Rotated(inner, r) => format!(
+                "{}.with_rotation({:?})",
+                Self {
+                    path: (**inner).clone()
+                }
+                .__repr__(),
+                r.matrix()
+                    .row_iter()
+                    .map(|row| [row[0], row[1], row[2]])
+                    .collect::<Vec<_>>()
+            ),
             Path::Circle(c) => format!(
                 "Trajectory.circle(center={:?}, radius={}, period={})",
                 v3(&c.center),
