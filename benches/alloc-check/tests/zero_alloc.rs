@@ -20,7 +20,8 @@ fn allocations_over_ticks<O: Objective<7>, S: TrackingSolver<7, O>>(
     solver: &mut S,
 ) -> u64 {
     // The tool pointing down: the position task ignores it, the pose task needs it.
-    let down = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), 3.14159);
+    let down =
+        nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), std::f64::consts::PI);
     let circle = WithRotation::new(Circle::paper(), down).unwrap();
     let home = problem.robot().home();
     let mut state = home;

@@ -295,9 +295,14 @@ fn dls_step<const R: usize, const N: usize>(
                 secondary.joints[j] = z[j] - cols.joints[j].dot(&y2);
             }
         }
-        for w in 0..2 {
-            if !wheel_frozen[w] {
-                secondary.wheels[w] = -cols.wheels[w].dot(&y2) * wm / ts;
+        for ((out, col), &f) in secondary
+            .wheels
+            .iter_mut()
+            .zip(&cols.wheels)
+            .zip(&wheel_frozen)
+        {
+            if !f {
+                *out = -col.dot(&y2) * wm / ts;
             }
         }
     }
