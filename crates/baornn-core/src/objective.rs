@@ -99,7 +99,19 @@ pub fn rotation_angle(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
         cos2 += ai.dot(&bi);
         sin_vec += ai.cross(&bi);
     }
-    libm::atan2(0.5 * sin_vec.norm(), 0.5 * (cos2 - 1.0))
+    half_angle(0.5 * sin_vec.norm(), 0.5 * (cos2 - 1.0))
+}
+
+/// θ ∈ [0, π] from sin θ ≥ 0 and cos θ as 2·atan(sin θ / (1 + cos θ)), the half-angle
+/// tangent: as accurate as atan2 and cheaper; atan2 itself where 1 + cos θ vanishes.
+#[inline]
+fn half_angle(sin: f64, cos: f64) -> f64 {
+    let d = 1.0 + cos;
+    if d > 1e-3 {
+        2.0 * libm::atan(sin / d)
+    } else {
+        libm::atan2(sin, cos)
+    }
 }
 
 /// The rotation vector log(R) (axis × angle), accurate near the identity (atan2 of the
@@ -131,7 +143,7 @@ pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
 /// The angle between two unit vectors, radians in [0, π].
 #[inline]
 pub fn axis_angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    libm::atan2(a.cross(b).norm(), a.dot(b))
+    half_angle(a.cross(b).norm(), a.dot(b))
 }
 
 /// A scalar objective g(target, Θ) ≥ 0 that a solver minimises over the next state, in
