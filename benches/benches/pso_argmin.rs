@@ -94,7 +94,7 @@ impl CostFunction for BulkTickCost<'_> {
         let mut values = vec![0.0; states.len()];
         self.0
             .problem
-            .objective_batch(&self.0.target, &states, &mut values);
+            .value_batch(&self.0.target.into(), self.0.set.origin(), &states, &mut values);
         Ok(values)
     }
 }
@@ -163,7 +163,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
         2.0,
     );
     let (current, target) = tracker.current();
-    let (current, target) = (*current, *target);
+    let (current, target) = (*current, target.position);
     let bounds = initial_box(&problem, &current);
 
     let params = PsoParams {
@@ -175,7 +175,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     let mut ours = Pso::<7, SWARM_CAPACITY>::new(params, SEED).unwrap();
 
     // Same budget, checked once outside the timing.
-    let out = ours.tick(&problem, &current, &target).unwrap();
+    let out = ours.tick(&problem, &current, &target.into()).unwrap();
     assert_eq!(out.iterations, ITERATIONS, "ours runs every iteration");
     let (g_argmin, evals_argmin) = argmin_tick(&problem, &current, &target, &bounds, SEED, false);
     let (g_bulk, evals_bulk) = argmin_tick(&problem, &current, &target, &bounds, SEED, true);
@@ -198,7 +198,7 @@ fn pso_vs_argmin(c: &mut Criterion<BenchClock>) {
     let mut group = c.benchmark_group("pso");
     group.sample_size(20);
     group.bench_function("ours_same_budget", |b| {
-        b.iter(|| ours.tick(&problem, &current, &target).unwrap())
+        b.iter(|| ours.tick(&problem, &current, &target.into()).unwrap())
     });
     let mut seed = SEED;
     group.bench_function("argmin", |b| {

@@ -195,6 +195,9 @@ class MobileManipulator:
     def forward(self, state: _ArrayLike) -> _FloatArray:
         """World tip position (3,) of a state (m + 3,); (n, 3) for a batch (n, m + 3),
         evaluated in Rust (batched SIMD kinematics) with the GIL released."""
+    def jacobian(self, state: _ArrayLike) -> _FloatArray:
+        """6 × (b + m) world Jacobian: rows linear then angular; the b base-command columns,
+        then the joints."""
     def forward_pose(self, state: _ArrayLike) -> _FloatArray:
         """World tip pose, 4×4; (n, 4, 4) for a batch of states (n, m + 3)."""
     def arm_forward(self, q: _ArrayLike) -> _FloatArray:
@@ -346,7 +349,14 @@ class Trajectory:
         b: _ArrayLike | None = None,
     ) -> Trajectory: ...
     @staticmethod
-    def from_samples(t: _ArrayLike, xyz: _ArrayLike) -> Trajectory: ...
+    def from_samples(
+        t: _ArrayLike, xyz: _ArrayLike, rotations: _ArrayLike | None = None
+    ) -> Trajectory:
+        """Samples (n,), (n, 3) and optional rotations (n, 3, 3), slerped."""
+    def with_rotation(self, rotation: _ArrayLike) -> Trajectory:
+        """This path with a constant target orientation (3, 3)."""
+    def rotation(self, t: float) -> _FloatArray | None:
+        """The target orientation (3, 3) at t, or None."""
     @overload
     def __call__(self, t: float) -> _FloatArray: ...
     @overload
@@ -379,6 +389,14 @@ class StepResult:
     def wheel_speeds(self) -> _FloatArray: ...
     @property
     def base_command(self) -> _FloatArray: ...
+    @property
+    def joint_velocities(self) -> _FloatArray: ...
+    @property
+    def status(
+        self,
+    ) -> Literal["converged", "improved", "no_progress", "evaluation_budget", "time_budget"]: ...
+    @property
+    def active_limits(self) -> list[Literal["joint_position", "joint_velocity", "base_saturation"]]: ...
 
 @final
 class Controller:
@@ -395,8 +413,15 @@ class Controller:
         state: _ArrayLike | None = None,
         **params: object,
     ) -> Controller: ...
-    def step(self, target: _ArrayLike) -> StepResult: ...
-    def reset(self, state: _ArrayLike | None = None) -> None: ...
+    def step(
+        self,
+        target: _ArrayLike,
+        rotation: _ArrayLike | None = None,
+        state: _ArrayLike | None = None,
+    ) -> StepResult:
+        """One tick; state= is the measured state (the random stream continues)."""
+    def reset(self, state: _ArrayLike | None = None, seed: int | None = None) -> None:
+        """Back to the initial state; reseeds with no arguments or when seed is given."""
     @property
     def state(self) -> _FloatArray: ...
     @property
@@ -437,6 +462,14 @@ class Run:
     def wheel_speeds(self) -> _FloatArray: ...
     @property
     def base_command(self) -> _FloatArray: ...
+    @property
+    def rotation_error(self) -> _FloatArray: ...
+    @property
+    def tip_rotation(self) -> _FloatArray: ...
+    @property
+    def joint_velocities(self) -> _FloatArray: ...
+    @property
+    def status(self) -> list[str]: ...
     @property
     def evaluations(self) -> npt.NDArray[np.int64]: ...
     @property

@@ -12,6 +12,7 @@ use std::mem::size_of;
 use baornn_alloc_check::stack::peak_stack;
 use baornn_core::mm_kinematics::Width;
 use baornn_core::prelude::*;
+use baornn_core::Target;
 use nalgebra::Vector3;
 
 /// Stack budget per tick of any solver, bytes.
@@ -30,16 +31,16 @@ fn the_painter_measures_a_known_frame() {
     assert!((20_000..21_000).contains(&used), "{used}");
 }
 
-fn circle_tick_inputs(problem: &TrackingProblem<7>) -> (RobotState<7>, Vector3<f64>) {
+fn circle_tick_inputs(problem: &TrackingProblem<7>) -> (RobotState<7>, Target) {
     // A state along the run (2 s of BAORNN from home), where the solvers do real work.
     let mut baornn = Baornn::new(BaornnParams::paper(), 7).unwrap();
     let circle = Circle::paper();
     let mut state = problem.robot().home();
     for k in 1..=200 {
-        let target = circle.position(k as f64 * problem.ts());
+        let target = Target::from(circle.position(k as f64 * problem.ts()));
         state = baornn.tick(problem, &state, &target).unwrap().state;
     }
-    (state, circle.position(2.01))
+    (state, Target::from(circle.position(2.01)))
 }
 
 #[test]
@@ -74,8 +75,9 @@ fn one_tick_of_each_solver_fits_the_stack_budget() {
             .unwrap()
     });
     rows.push(("forward_batch (64 states)", s));
-    let (_, s) = peak_stack(|| problem.objective_batch(&target, black_box(&states), &mut values));
-    rows.push(("objective_batch (100 states)", s));
+    let (_, s) =
+        peak_stack(|| problem.value_batch(&target, &state, black_box(&states), &mut values));
+    rows.push(("value_batch (100 states)", s));
 
     eprintln!(
         "peak stack (bytes below the caller), batch width {:?}:",

@@ -33,6 +33,10 @@ pub enum CoreError {
     },
     /// A solver made with `unseeded()` (for a `static`) was ticked before `reset`.
     Unseeded,
+    /// A target rotation is not orthonormal within 1e-6 or has determinant −1.
+    NotARotation,
+    /// The objective needs a target orientation (pose or axis task) and the target has none.
+    MissingRotation,
     /// An error from the kinematic model.
     Model(ModelError),
 }
@@ -67,6 +71,14 @@ impl fmt::Display for CoreError {
             } => write!(
                 f,
                 "swarm_size {requested} exceeds this solver's capacity of {capacity} particles"
+            ),
+            CoreError::NotARotation => write!(
+                f,
+                "target rotation is not orthonormal within 1e-6 (or is a reflection)"
+            ),
+            CoreError::MissingRotation => write!(
+                f,
+                "the pose and axis tasks need a target rotation and the target has none"
             ),
             CoreError::Model(e) => write!(f, "{e}"),
         }

@@ -17,15 +17,18 @@
 //!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
+use core::time::Duration;
+
 use mm_kinematics::{BaseCommand, RobotState};
-use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::error::CoreError;
+use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::Constraint;
-use crate::solver::{check_tick_inputs, TickOutcome, TrackingSolver};
+use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
 
 /// Stall window of the stopping rule (MATLAB's default `MaxStallIterations`).
 const MAX_STALL_WINDOW: usize = 64;
@@ -54,6 +57,9 @@ pub struct PsoParams {
     /// Half-width (rad or m) of the initial swarm around each joint; `None` uses the joint's
     /// velocity limit times Ts (0.1 where the model gives no velocity limit).
     pub initial_joint_span: Option<f64>,
+    /// Stop a tick once this much time has passed (checked before each iteration, after the
+    /// initial swarm); makes runs machine-dependent (see [`crate::budget`]).
+    pub max_duration: Option<Duration>,
 }
 
 impl Default for PsoParams {
@@ -69,6 +75,7 @@ impl Default for PsoParams {
             stall_iterations: 20,
             function_tolerance: 1e-6,
             initial_joint_span: None,
+            max_duration: None,
         }
     }
 }
@@ -110,6 +117,9 @@ impl PsoParams {
         {
             return bad("initial_joint_span");
         }
+        if self.max_duration.is_some_and(|d| d.is_zero()) {
+            return bad("max_duration");
+        }
         Ok(self)
     }
 
@@ -144,14 +154,37 @@ pub struct Pso<const N: usize, const S: usize> {
     social: [usize; S],
     /// Scratch permutation for drawing neighbourhoods without replacement.
     order: [usize; S],
+    clock: Option<Clock>,
 }
 
 impl<const N: usize, const S: usize> Pso<N, S> {
     /// A controller with checked `params` (an explicit `swarm_size` must fit in `S`).
     pub fn new(params: PsoParams, seed: u64) -> Result<Self, CoreError> {
+        Self::with_clock(params, seed, default_clock())
+    }
+
+    /// As [`new`](Self::new), with the clock `max_duration` is measured by.
+    pub fn with_clock(
+        params: PsoParams,
+        seed: u64,
+        clock: Option<Clock>,
+    ) -> Result<Self, CoreError> {
+        check_duration(params.max_duration, clock)?;
         let mut pso = Self::unseeded();
+        pso.clock = clock;
         pso.reset(params, seed)?;
         Ok(pso)
+    }
+
+    /// Restarts the random stream from `seed` (as [`TrackingSolver::reseed`], callable
+    /// without naming the objective type).
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+    }
+
+    /// "pso" (as [`TrackingSolver::name`]).
+    pub fn name(&self) -> &'static str {
+        "pso"
     }
 
     /// A controller without parameters or seed, all zero bits, for a `static` or other
@@ -189,6 +222,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 stall_iterations: 0,
                 function_tolerance: 0.0,
                 initial_joint_span: None,
+                // `None` would be a niche value with non-zero bits (moving the static out of
+                // .bss); a zero duration is all zero bits, and `reset` replaces it.
+                max_duration: Some(Duration::ZERO),
             },
             rng: None,
             position: [state; S],
@@ -200,6 +236,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             wheels: [ZERO; S],
             social: [0; S],
             order: [0; S],
+            clock: None,
         }
     }
 
@@ -208,6 +245,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     /// (bad `params`) nothing changes.
     pub fn reset(&mut self, params: PsoParams, seed: u64) -> Result<(), CoreError> {
         let params = params.validated()?;
+        check_duration(params.max_duration, self.clock)?;
         if let Some(s) = params.swarm_size {
             if s > S {
                 return Err(CoreError::SwarmTooLarge {
@@ -245,32 +283,34 @@ impl<const N: usize, const S: usize> Pso<N, S> {
 impl<const N: usize, const S: usize> Pso<N, S> {
     /// The objective of particles `..n` into `self.value`: through the batched kinematics, or
     /// (`BATCH = false`, the tests' reference) one state at a time. Both give the same bits.
-    fn evaluate<const BATCH: bool>(
+    fn evaluate<const BATCH: bool, O: Objective<N>>(
         &mut self,
-        problem: &TrackingProblem<N>,
-        target: &Vector3<f64>,
+        problem: &TrackingProblem<N, O>,
+        target: &Target,
+        from: &RobotState<N>,
         n: usize,
     ) {
         if BATCH {
-            problem.objective_batch(target, &self.position[..n], &mut self.value[..n]);
+            problem.value_batch(target, from, &self.position[..n], &mut self.value[..n]);
         } else {
             for (v, x) in self.value[..n].iter_mut().zip(&self.position[..n]) {
-                *v = problem.objective(target, x);
+                *v = problem.value(target, from, x);
             }
         }
     }
 
     /// One tick; the swarm is moved (and projected) as a whole, then evaluated in one batch.
-    fn tick_with<const BATCH: bool>(
+    fn tick_with<const BATCH: bool, O: Objective<N>>(
         &mut self,
-        problem: &TrackingProblem<N>,
+        problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
-        target: &Vector3<f64>,
+        target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
         if self.rng.is_none() {
             return Err(CoreError::Unseeded);
         }
         check_tick_inputs(problem, current, target)?;
+        let deadline = Deadline::start(self.clock, self.params.max_duration);
         let dim = problem.dim();
         let n = self.params.swarm_size_for(dim);
         if n > S {
@@ -335,7 +375,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         }
         // Particle 0 is the current state, reached with the base at rest.
         self.best_wheels[0] = problem.robot().base().rest();
-        self.evaluate::<BATCH>(problem, target, n);
+        self.evaluate::<BATCH, O>(problem, target, current, n);
         evaluations += n as u32;
         for p in 0..n {
             let g = self.value[p];
@@ -359,7 +399,13 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         let mut iterations = 0u32;
         let (c_self, c_social) = (self.params.self_weight, self.params.social_weight);
 
+        let g_start = self.best_value[0];
+        let mut cut = None;
         while iterations < max_iterations {
+            if deadline.expired() {
+                cut = Some(ExitReason::TimeBudget);
+                break;
+            }
             // Neighbourhoods as MATLAB draws them: the particle and `neighbors - 1` others
             // without replacement (a partial Fisher-Yates shuffle of the others); with the
             // whole swarm it is simply the best personal best.
@@ -445,7 +491,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 self.position[p] = x;
                 self.velocity[p] = v;
             }
-            self.evaluate::<BATCH>(problem, target, n);
+            self.evaluate::<BATCH, O>(problem, target, current, n);
             evaluations += n as u32;
             for p in 0..n {
                 if self.value[p] < self.best_value[p] {
@@ -492,32 +538,36 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         }
 
         self.rng = Some(rng);
-        Ok(TickOutcome {
-            state: self.best_position[i_best],
-            objective: g_best,
+        Ok(finish_tick(
+            problem,
+            current,
+            self.best_position[i_best],
+            g_start,
+            g_best,
             evaluations,
             iterations,
-            base_command: self.best_wheels[i_best],
-        })
+            self.best_wheels[i_best],
+            cut,
+        ))
     }
 }
 
-impl<const N: usize, const S: usize> TrackingSolver<N> for Pso<N, S> {
+impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for Pso<N, S> {
     fn tick(
         &mut self,
-        problem: &TrackingProblem<N>,
+        problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
-        target: &Vector3<f64>,
+        target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
-        self.tick_with::<true>(problem, current, target)
+        self.tick_with::<true, O>(problem, current, target)
     }
 
     fn reseed(&mut self, seed: u64) {
-        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        Pso::reseed(self, seed);
     }
 
     fn name(&self) -> &'static str {
-        "pso"
+        Pso::name(self)
     }
 }
 
@@ -548,9 +598,9 @@ mod tests {
                     let mut single = batch.clone();
                     let (mut a, mut b) = (problem.robot().home(), problem.robot().home());
                     for step in 1..=15 {
-                        let target = path.position(step as f64 * 0.01);
-                        let oa = batch.tick_with::<true>(problem, &a, &target).unwrap();
-                        let ob = single.tick_with::<false>(problem, &b, &target).unwrap();
+                        let target = Target::from(path.position(step as f64 * 0.01));
+                        let oa = batch.tick_with::<true, _>(problem, &a, &target).unwrap();
+                        let ob = single.tick_with::<false, _>(problem, &b, &target).unwrap();
                         // `==` on f64 would let -0.0 equal 0.0: compare the bits.
                         let bits = |o: &TickOutcome<7>| {
                             let mut v = [0u64; 14];
@@ -580,7 +630,11 @@ mod tests {
         let mut digest = [0u64; 2];
         for k in 1..=ticks {
             let out = pso
-                .tick(problem, &s, &Circle::paper().position(k as f64 * 0.01))
+                .tick(
+                    problem,
+                    &s,
+                    &Target::from(Circle::paper().position(k as f64 * 0.01)),
+                )
                 .unwrap();
             digest[0] = digest[0].rotate_left(7) ^ out.objective.to_bits();
             digest[1] = digest[1].rotate_left(7) ^ out.state.q[3].to_bits();
@@ -630,7 +684,7 @@ mod tests {
         // Unseeded: an error, not a panic, and reset makes it the same controller.
         let mut slot = Pso::<7, 100>::unseeded();
         let home = problem.robot().home();
-        let target = Circle::paper().position(0.01);
+        let target = Target::from(Circle::paper().position(0.01));
         assert_eq!(
             slot.tick(&problem, &home, &target),
             Err(CoreError::Unseeded)

@@ -48,7 +48,7 @@ pub use error::{Field, ModelError};
 pub use iiwa14::{iiwa14, iiwa14_chain, IIWA14_DOF, IIWA14_JOINT_NAMES};
 pub use joint::{Joint, JointKind};
 pub use math::RigidTransform;
-pub use robot::{MobileManipulator, RobotState};
+pub use robot::{MobileManipulator, PoseJacobian, RobotState};
 #[cfg(feature = "urdf")]
 pub use urdf::{
     BaseDescription, BaseKind, BaseOptions, CollisionGeometry, DiffDriveBase, LinkCollision,

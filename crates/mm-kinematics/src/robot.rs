@@ -10,6 +10,9 @@ use crate::collision::LinkPoses;
 use crate::error::{Field, ModelError};
 use crate::math::{sin_cos, RigidTransform};
 
+mod pose;
+pub use pose::PoseJacobian;
+
 /// A point of the base frame in the world: `[x, y, 0] + Rz(ψ)·p`, given `(sin ψ, cos ψ)`.
 #[inline(always)]
 fn planar_to_world(pose: CartPose, (s, c): (f64, f64), p: Vector3<f64>) -> Vector3<f64> {
