@@ -2,9 +2,10 @@
 //! stack painting (`baornn_alloc_check::stack`), and the size of each solver's state.
 //! Run `cargo test -p baornn-alloc-check --test stack_budget -- --nocapture` for the table.
 //!
-//! The bounds asserted are the budget an embedded port may plan for: about twice what was
-//! measured (x86-64, this crate's opt-level 2), so that a change that doubles a tick's
-//! stack fails here.
+//! The bound asserted, 16 KiB per tick, is the budget an embedded port may plan for; the
+//! largest peak measured (x86-64, dev build at this crate's opt-level 2, AVX-512 batch
+//! width) is PSO's, about 11 kB, of which the batched kinematics take about 7 kB (their
+//! AVX-512 blocks spill 64-byte vectors); BAORNN and DLS need about 2.5 kB.
 
 use std::hint::black_box;
 use std::mem::size_of;
