@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::mem::size_of;
 
 use baornn_alloc_check::stack::peak_stack;
-use baornn_core::mm_kinematics::Width;
+use baornn_core::mm_kinematics::{BaseCommand, Width};
 use baornn_core::prelude::*;
 use nalgebra::Vector3;
 
@@ -108,8 +108,9 @@ fn solver_state_sizes() {
         eprintln!("  {name:<20} {bytes:>7}");
     }
     // The swarm's arrays dominate PSO: three state arrays of S particles (positions,
-    // velocities, personal bests) plus per-particle values, wheel speeds and indices.
-    let per_particle = 3 * size_of::<RobotState<7>>() + 2 * 8 + 2 * 16 + 2 * 8;
+    // velocities, personal bests) plus per-particle values, base commands and indices.
+    let per_particle =
+        3 * size_of::<RobotState<7>>() + 2 * 8 + 2 * size_of::<BaseCommand>() + 2 * 8;
     assert!(size_of::<Pso<7, 100>>() >= 100 * per_particle);
     assert!(size_of::<Pso<7, 100>>() < 100 * per_particle + 1024);
     assert!(size_of::<Baornn<7>>() <= 256);
