@@ -2,15 +2,16 @@
 //! stack painting (`baornn_alloc_check::stack`), and the size of each solver's state.
 //! Run `cargo test -p baornn-alloc-check --test stack_budget -- --nocapture` for the table.
 //!
-//! The bounds asserted are the budget an embedded port may plan for: about twice what was
-//! measured (x86-64, this crate's opt-level 2), so that a change that doubles a tick's
-//! stack fails here.
+//! The bound asserted, 16 KiB per tick, is the budget an embedded port may plan for; the
+//! largest peak measured (x86-64, dev build at this crate's opt-level 2, AVX-512 batch
+//! width) is PSO's, about 11 kB, of which the batched kinematics take about 7 kB (their
+//! AVX-512 blocks spill 64-byte vectors); BAORNN and DLS need about 2.5 kB.
 
 use std::hint::black_box;
 use std::mem::size_of;
 
 use baornn_alloc_check::stack::peak_stack;
-use baornn_core::mm_kinematics::Width;
+use baornn_core::mm_kinematics::{BaseCommand, Width};
 use baornn_core::prelude::*;
 use baornn_core::Target;
 use nalgebra::Vector3;
@@ -109,8 +110,9 @@ fn solver_state_sizes() {
         eprintln!("  {name:<20} {bytes:>7}");
     }
     // The swarm's arrays dominate PSO: three state arrays of S particles (positions,
-    // velocities, personal bests) plus per-particle values, wheel speeds and indices.
-    let per_particle = 3 * size_of::<RobotState<7>>() + 2 * 8 + 2 * 16 + 2 * 8;
+    // velocities, personal bests) plus per-particle values, base commands and indices.
+    let per_particle =
+        3 * size_of::<RobotState<7>>() + 2 * 8 + 2 * size_of::<BaseCommand>() + 2 * 8;
     assert!(size_of::<Pso<7, 100>>() >= 100 * per_particle);
     assert!(size_of::<Pso<7, 100>>() < 100 * per_particle + 1024);
     assert!(size_of::<Baornn<7>>() <= 256);
