@@ -457,10 +457,11 @@ class BaornnRunner(Runner):
         self.robot, self.base = robot, base
         self.extra = robot.state_size - robot.dof
         self.rotation = scenario.rotation.copy()
-        # The targets in the world frame; the arm base sits at the world origin in both the
-        # fixed and the locked-wheels model (L = 0, cart at the origin).
+        # With the base pose at the origin baornn's world frame is the URDF's base link frame,
+        # the frame every peer works in (the file's mount, base -> first joint, is kept and
+        # nothing is added), so the targets are the scenario's as they are.
         self.offset = np.asarray(robot.arm_base(state), float)
-        self.targets = [np.ascontiguousarray(p + self.offset) for p in scenario.positions()]
+        self.targets = [np.ascontiguousarray(p) for p in scenario.positions()]
         self.note = f"base: {base}"
         self.last = None
 
