@@ -92,9 +92,12 @@ impl CostFunction for BulkTickCost<'_> {
             })
             .collect();
         let mut values = vec![0.0; states.len()];
-        self.0
-            .problem
-            .value_batch(&self.0.target.into(), self.0.set.origin(), &states, &mut values);
+        self.0.problem.value_batch(
+            &self.0.target.into(),
+            self.0.set.origin(),
+            &states,
+            &mut values,
+        );
         Ok(values)
     }
 }
