@@ -103,3 +103,38 @@ def test_tiago_tracks_the_paper_paths(solver, iterations, bound, path):
     wheels = run.wheel_speeds
     assert np.all(np.abs(wheels) <= tiago.cart.phi_max * (1 + 1e-12))
     assert tiago.within_limits(run.states[-1])
+
+
+def _in_front_of_a_fixed_arm(traj):
+    """The paper path turned x -> y, y -> z, z -> x about its centre (1, 0, 1) and moved to
+    (0.5, 0, 0.35) m: a 1 m horizontal loop around a fixed arm would need 360 degrees of
+    joint 1, so the path stands in the vertical plane in front of it (as the Rust test does)."""
+    t = np.linspace(0.0, 20.0, 4001)
+    turn = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    xyz = (traj(t) - [1.0, 0.0, 1.0]) @ turn.T + [0.5, 0.0, 0.35]
+    return baornn.Trajectory.from_samples(t, xyz)
+
+
+@pytest.mark.parametrize(
+    "solver,kwargs,bound",
+    [
+        ("baornn", {"iterations": 8}, 2e-3),
+        ("pso", {"swarm_size": 20, "max_iterations": 20}, 5e-3),
+        ("dls", {}, 1e-4),
+    ],
+)
+def test_a_fixed_base_arm_from_its_urdf_tracks_the_paper_paths(solver, kwargs, bound):
+    arm = baornn.MobileManipulator.from_urdf(
+        DATA / "urdf" / "iiwa14_drake.urdf", "iiwa_link_ee", base="fixed"
+    )
+    assert arm.base_kind == "fixed"
+    start = arm.home()
+    start[3:] = [0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0]
+    for name, traj in baornn.paper_trajectories().items():
+        run = baornn.track(
+            arm, _in_front_of_a_fixed_arm(traj), solver=solver, seed=3, state=start, **kwargs
+        )
+        settled = run.metrics()["settled_mean_g"]
+        assert settled <= bound, f"{solver} on the {name}: {settled}"
+        assert np.all(run.states[:, :3] == start[:3]), "a fixed base moved"
+        assert run.base_command.shape == (len(run), 0)
