@@ -8,6 +8,12 @@
 //! 3. step Θ' = P_Ω(Θ − δ·sign(g_L − g_R)·b);
 //! 4. keep Θ' only if g(Θ') < g(Θ) (greedy, eqs. 17-18), so g never rises within a tick.
 //!
+//! With a clearance constraint ([`TrackingProblem::with_clearance`]) step 4 also asks that Θ'
+//! be [admissible](crate::FeasibleSet::admissible) (tested only for improving candidates, so
+//! it costs nothing when a step fails anyway); a rejected Θ' leaves Θ as it was, and the
+//! tick ends at worst at Θ_k, which is always admissible. The antennae are not tested: they
+//! only pick the step's sign.
+//!
 //! The paper's text loses its two constants; here λ = c1·√g (or the linear rule λ = c1·g) with
 //! c1 = κ·Ts·s(n) and δ = c2·λ, defaults κ = 10, c2 = 2. g is evaluated afresh at the new
 //! reference at the start of every tick: a g carried over from the last reference would stop
@@ -236,7 +242,7 @@ impl<const N: usize> Baornn<N> {
             let g_candidate = problem.value(target, current, &candidate);
             evaluations += 3;
             iterations += 1;
-            if g_candidate < g {
+            if g_candidate < g && set.admissible(&candidate) {
                 best = candidate;
                 wheels = candidate_wheels;
                 g = g_candidate;

@@ -21,6 +21,13 @@
 //!    target;
 //! 5. the best state of the tick is kept.
 //!
+//! With a clearance constraint ([`TrackingProblem::with_clearance`]) a projected proposal
+//! that is not [admissible](crate::FeasibleSet::admissible) is backed off: the whole step
+//! (primary and posture) is halved and re-projected, up to [`CLEARANCE_BACKOFFS`] times. If
+//! none of these is admissible the iteration keeps the previous candidate and the tick's
+//! iterations stop (the linearised step would only ask for the same move again). Every
+//! candidate is thus admissible, and so is the best one (at worst Θ_k).
+//!
 //! Fixed-size algebra only: no heap, no_std. Each iteration costs one Jacobian pass and
 //! one objective evaluation; both count as evaluations.
 //!
@@ -42,6 +49,10 @@ use crate::objective::{Residual, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::Constraint;
 use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
+
+/// How many times a DLS step that breaks the clearance constraint is halved before the tick
+/// gives up moving (see the module docs).
+pub const CLEARANCE_BACKOFFS: u32 = 8;
 
 /// Parameters of [`Dls`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -449,24 +460,43 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
             // direction, and a far target then stalls. The posture step is scaled on its
             // own into what room is left, so it never shortens the primary step.
             let alpha = box_scale(&setup, &candidate.q, command_now, &primary);
-            let mut proposal = candidate;
-            for (q, dq) in proposal.q[..m].iter_mut().zip(&primary.joints[..m]) {
-                *q += alpha * dq;
-            }
-            let mut next: [f64; 3] =
-                core::array::from_fn(|w| command_now[w] + alpha * primary.base[w]);
-            if setup.posture.is_some() {
-                let beta = box_scale(&setup, &proposal.q, next, &secondary);
-                for (q, dq) in proposal.q[..m].iter_mut().zip(&secondary.joints[..m]) {
-                    *q += beta * dq;
+            let propose = |scale: f64| {
+                let mut proposal = candidate;
+                for (q, dq) in proposal.q[..m].iter_mut().zip(&primary.joints[..m]) {
+                    *q += scale * alpha * dq;
                 }
-                for (u, du) in next.iter_mut().zip(secondary.base) {
-                    *u += beta * du;
+                let mut next: [f64; 3] =
+                    core::array::from_fn(|w| command_now[w] + scale * alpha * primary.base[w]);
+                if setup.posture.is_some() {
+                    let beta = scale * box_scale(&setup, &proposal.q, next, &secondary);
+                    for (q, dq) in proposal.q[..m].iter_mut().zip(&secondary.joints[..m]) {
+                        *q += beta * dq;
+                    }
+                    for (u, du) in next.iter_mut().zip(secondary.base) {
+                        *u += beta * du;
+                    }
+                }
+                // Integrated with each entry clamped into its box, then projected with P_Ω.
+                proposal.cart = base_kind.integrate(current.cart, next, ts).0;
+                let projected = set.project(&mut proposal);
+                (proposal, projected)
+            };
+            let (mut proposal, mut projected) = propose(1.0);
+            if set.has_clearance() && !set.admissible(&proposal) {
+                let mut scale = 1.0;
+                let mut found = false;
+                for _ in 0..CLEARANCE_BACKOFFS {
+                    scale *= 0.5;
+                    (proposal, projected) = propose(scale);
+                    if set.admissible(&proposal) {
+                        found = true;
+                        break;
+                    }
+                }
+                if !found {
+                    break;
                 }
             }
-            // Integrated with each entry clamped into its box, then projected with P_Ω.
-            proposal.cart = base_kind.integrate(current.cart, next, ts).0;
-            let projected = set.project(&mut proposal);
             command = projected.values().0;
             candidate = proposal;
             let g = objective.task_value(robot, target, current, &candidate);

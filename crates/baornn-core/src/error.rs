@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-use mm_kinematics::ModelError;
+use mm_kinematics::{GeometryError, ModelError};
 
 /// What is wrong with a call into the solvers; a call that returns an error changes nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,11 +39,20 @@ pub enum CoreError {
     MissingRotation,
     /// An error from the kinematic model.
     Model(ModelError),
+    /// An error from the collision geometry (e.g. a collision model made for an arm with
+    /// another number of joints than the problem's robot).
+    Geometry(GeometryError),
 }
 
 impl From<ModelError> for CoreError {
     fn from(e: ModelError) -> Self {
         CoreError::Model(e)
+    }
+}
+
+impl From<GeometryError> for CoreError {
+    fn from(e: GeometryError) -> Self {
+        CoreError::Geometry(e)
     }
 }
 
@@ -81,6 +90,7 @@ impl fmt::Display for CoreError {
                 "the pose and axis tasks need a target rotation and the target has none"
             ),
             CoreError::Model(e) => write!(f, "{e}"),
+            CoreError::Geometry(e) => write!(f, "{e}"),
         }
     }
 }

@@ -50,7 +50,7 @@ pub use dls::{Dls, DlsParams};
 pub use error::CoreError;
 pub use metrics::{ErrorStats, MetricsAccumulator, TrackingMetrics};
 pub use objective::{Objective, Residual, Target, Task, TaskObjective, TaskRows, TipPosition};
-pub use problem::TrackingProblem;
+pub use problem::{ClearanceConstraint, TrackingProblem, CLEARANCE_OBSTACLES, CLEARANCE_SHAPES};
 pub use projection::{Constraint, FeasibleSet};
 pub use pso::{Pso, PsoParams};
 pub use solver::{

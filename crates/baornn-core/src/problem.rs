@@ -4,8 +4,13 @@
 //! speeds within ±φ̇_max, the nonholonomic constraint h = 0 and, optionally, joint velocity
 //! limits |θ − θ_k| ≤ v_max·Ts. The constraints are enforced by [`FeasibleSet`].
 //!
+//! Optionally ([`TrackingProblem::with_clearance`]) a hard clearance constraint: no returned
+//! state has a clearance to the obstacles below the margin, or below the current clearance
+//! when the tick starts below the margin (see [`ClearanceConstraint`]).
+//!
 //! The objective is pluggable ([`Objective`]); g above, [`TipPosition`], is the default.
 
+use mm_kinematics::collision::{clearance, CollisionModel, ObstacleSet};
 use mm_kinematics::{MobileManipulator, RobotState};
 use nalgebra::Vector3;
 
@@ -22,6 +27,62 @@ pub struct TrackingProblem<const N: usize, O = TipPosition> {
     joint_velocity_limits: bool,
     objective: O,
     tolerance: f64,
+    clearance: Option<ClearanceConstraint>,
+}
+
+/// Shape capacity of the collision model a [`ClearanceConstraint`] holds.
+pub const CLEARANCE_SHAPES: usize = 16;
+/// Obstacle capacity of a [`ClearanceConstraint`].
+pub const CLEARANCE_OBSTACLES: usize = 16;
+
+/// A hard clearance constraint: the robot's collision model, the obstacles and the margin
+/// (metres) the smallest signed distance between them must keep.
+///
+/// Each tick the threshold is min(margin, clearance of the current state), so the current
+/// state is always admissible and a tick that starts inside the margin may not get closer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClearanceConstraint {
+    model: CollisionModel<CLEARANCE_SHAPES>,
+    obstacles: ObstacleSet<CLEARANCE_OBSTACLES>,
+    margin: f64,
+}
+
+impl ClearanceConstraint {
+    /// A constraint keeping `margin` (finite, ≥ 0, metres) between `model` and `obstacles`.
+    pub fn new(
+        model: CollisionModel<CLEARANCE_SHAPES>,
+        obstacles: ObstacleSet<CLEARANCE_OBSTACLES>,
+        margin: f64,
+    ) -> Result<Self, CoreError> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(CoreError::InvalidParameter { name: "margin" });
+        }
+        Ok(Self {
+            model,
+            obstacles,
+            margin,
+        })
+    }
+
+    /// The robot's collision model.
+    pub fn model(&self) -> &CollisionModel<CLEARANCE_SHAPES> {
+        &self.model
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &ObstacleSet<CLEARANCE_OBSTACLES> {
+        &self.obstacles
+    }
+
+    /// The obstacles, to be moved between ticks.
+    pub fn obstacles_mut(&mut self) -> &mut ObstacleSet<CLEARANCE_OBSTACLES> {
+        &mut self.obstacles
+    }
+
+    /// The margin, metres.
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
 }
 
 /// Default [`TrackingProblem::tolerance`]: 0.1 mm.
@@ -39,6 +100,7 @@ impl<const N: usize> TrackingProblem<N> {
             joint_velocity_limits: true,
             objective: TipPosition,
             tolerance: DEFAULT_TOLERANCE,
+            clearance: None,
         })
     }
 
@@ -58,7 +120,35 @@ impl<const N: usize, O> TrackingProblem<N, O> {
             joint_velocity_limits: self.joint_velocity_limits,
             objective,
             tolerance: self.tolerance,
+            clearance: self.clearance,
         }
+    }
+
+    /// The same problem with the hard clearance constraint `constraint` (see
+    /// [`ClearanceConstraint`]). Errors ([`CoreError::Geometry`], nothing changed for the
+    /// caller's copy) when the collision model does not fit the robot, e.g. another number of
+    /// arm joints.
+    pub fn with_clearance(mut self, constraint: ClearanceConstraint) -> Result<Self, CoreError> {
+        let poses = self.robot.link_poses(&self.robot.home());
+        clearance(&constraint.model, &poses, constraint.obstacles.as_slice())?;
+        self.clearance = Some(constraint);
+        Ok(self)
+    }
+
+    /// The same problem without a clearance constraint.
+    pub fn without_clearance(mut self) -> Self {
+        self.clearance = None;
+        self
+    }
+
+    /// The clearance constraint, if any.
+    pub fn clearance(&self) -> Option<&ClearanceConstraint> {
+        self.clearance.as_ref()
+    }
+
+    /// The clearance constraint, to move its obstacles between ticks.
+    pub fn clearance_mut(&mut self) -> Option<&mut ClearanceConstraint> {
+        self.clearance.as_mut()
     }
 
     /// The objective.

@@ -11,7 +11,13 @@
 //!
 //! So every returned state satisfies the joint limits, the base's limits and (for a cart) the
 //! nonholonomic constraint by construction.
+//!
+//! The clearance constraint ([`ClearanceConstraint`](crate::ClearanceConstraint)) is not a
+//! projection: [`FeasibleSet::admissible`] tests a state against the tick's threshold
+//! min(margin, clearance(Θ_k)), computed once in [`FeasibleSet::new`], and each solver
+//! rejects or backs off from what fails it (see their module docs). Θ_k is always admissible.
 
+use mm_kinematics::collision::{clearance, clearance_at_least};
 use mm_kinematics::{BaseCommand, RobotState};
 
 use crate::objective::TipPosition;
@@ -32,6 +38,8 @@ pub struct FeasibleSet<'a, const N: usize, O = TipPosition> {
     upper: [f64; N],
     sin_psi: f64,
     cos_psi: f64,
+    /// This tick's clearance threshold, when the problem has a clearance constraint.
+    threshold: Option<f64>,
 }
 
 impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
@@ -53,6 +61,13 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             }
         }
         let (sin_psi, cos_psi) = mm_kinematics::math::sin_cos(from.cart.psi);
+        // `with_clearance` checked that the model fits the robot, so this cannot fail; were
+        // it to, a NaN threshold admits no state but Θ_k (which the solvers never test).
+        let threshold = problem.clearance().map(|c| {
+            let poses = problem.robot().link_poses(from);
+            clearance(c.model(), &poses, c.obstacles().as_slice())
+                .map_or(f64::NAN, |now| c.margin().min(now.distance))
+        });
         Self {
             problem,
             from: *from,
@@ -60,7 +75,31 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             upper,
             sin_psi,
             cos_psi,
+            threshold,
         }
+    }
+
+    /// Whether the problem has a clearance constraint.
+    #[inline]
+    pub fn has_clearance(&self) -> bool {
+        self.threshold.is_some()
+    }
+
+    /// This tick's clearance threshold min(margin, clearance(Θ_k)), metres; `None` without a
+    /// clearance constraint.
+    pub fn clearance_threshold(&self) -> Option<f64> {
+        self.threshold
+    }
+
+    /// Whether `state` keeps the tick's clearance threshold (always true without a clearance
+    /// constraint). Only the clearance is tested: P_Ω takes care of the rest.
+    #[inline]
+    pub fn admissible(&self, state: &RobotState<N>) -> bool {
+        let (Some(threshold), Some(c)) = (self.threshold, self.problem.clearance()) else {
+            return true;
+        };
+        let poses = self.problem.robot().link_poses(state);
+        clearance_at_least(c.model(), &poses, c.obstacles().as_slice(), threshold).unwrap_or(false)
     }
 
     /// The state Θ_k the tick starts from.

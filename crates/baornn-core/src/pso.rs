@@ -15,6 +15,11 @@
 //! each is a state the robot can reach; particle 0 starts at Θ_k (a warm start), so a tick
 //! never ends worse than standing still.
 //!
+//! With a clearance constraint ([`TrackingProblem::with_clearance`]) every particle that is
+//! not [admissible](crate::FeasibleSet::admissible) after a batch evaluation gets the value
+//! +∞, so it is never a personal or global best; it still flies on. Particle 0 starts at
+//! Θ_k, which is admissible, so the tick's best always is.
+//!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
 use core::time::Duration;
@@ -27,7 +32,7 @@ use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::error::CoreError;
 use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
-use crate::projection::Constraint;
+use crate::projection::{Constraint, FeasibleSet};
 use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
 
 /// Stall window of the stopping rule (MATLAB's default `MaxStallIterations`).
@@ -299,6 +304,18 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         }
     }
 
+    /// Sets the value of every particle of `..n` that breaks the clearance constraint to +∞.
+    fn reject_inadmissible<O>(&mut self, set: &FeasibleSet<'_, N, O>, n: usize) {
+        if !set.has_clearance() {
+            return;
+        }
+        for (v, x) in self.value[..n].iter_mut().zip(&self.position[..n]) {
+            if *v < f64::INFINITY && !set.admissible(x) {
+                *v = f64::INFINITY;
+            }
+        }
+    }
+
     /// One tick; the swarm is moved (and projected) as a whole, then evaluated in one batch.
     fn tick_with<const BATCH: bool, O: Objective<N>>(
         &mut self,
@@ -376,6 +393,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         // Particle 0 is the current state, reached with the base at rest.
         self.best_wheels[0] = problem.robot().base().rest();
         self.evaluate::<BATCH, O>(problem, target, current, n);
+        self.reject_inadmissible(&set, n);
         evaluations += n as u32;
         for p in 0..n {
             let g = self.value[p];
@@ -492,6 +510,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 self.velocity[p] = v;
             }
             self.evaluate::<BATCH, O>(problem, target, current, n);
+            self.reject_inadmissible(&set, n);
             evaluations += n as u32;
             for p in 0..n {
                 if self.value[p] < self.best_value[p] {

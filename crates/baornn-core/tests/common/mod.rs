@@ -2,7 +2,10 @@
 #![allow(dead_code)]
 
 use baornn_core::prelude::*;
-use mm_kinematics::{Base, CartPose, DiffDriveCart, MecanumWheels, OmniBase, RigidTransform};
+use mm_kinematics::{
+    Base, BaseCommand, BodyVelocity, CartPose, CartVelocity, DiffDriveCart, MecanumWheels,
+    OmniBase, RigidTransform, WheelSpeeds,
+};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -68,4 +71,144 @@ pub fn random_target(rng: &mut Rng, around: &CartPose) -> Vector3<f64> {
         around.y + rng.random_range(-scale..scale),
         rng.random_range(-scale..scale) + 1.0,
     )
+}
+
+/// Checks one tick's result against every constraint, independently of the projection code:
+/// joint limits, velocity limits when on, and the base's own rules: a fixed base stays, a
+/// cart moves as eq. (7) says for the reported wheel speeds within their limits (which also
+/// makes h = 0), an omnidirectional base moves as its body velocity integrates, within its
+/// limits.
+pub fn assert_feasible(
+    problem: &TrackingProblem<7>,
+    from: &RobotState<7>,
+    out: &TickOutcome<7>,
+    context: &str,
+) {
+    let robot = problem.robot();
+    let ts = problem.ts();
+    for (i, j) in robot.arm().joints().iter().enumerate() {
+        let q = out.state.q[i];
+        assert!(
+            q >= j.lower && q <= j.upper,
+            "{context}: joint {i} = {q} outside [{}, {}]",
+            j.lower,
+            j.upper
+        );
+        if problem.joint_velocity_limits() {
+            let step = (q - from.q[i]).abs();
+            assert!(
+                step <= j.max_velocity * ts * (1.0 + 1e-12) + 1e-15,
+                "{context}: joint {i} moved {step} > {}",
+                j.max_velocity * ts
+            );
+        }
+    }
+    match (robot.base(), out.base_command) {
+        (Base::Fixed, BaseCommand::None) => {
+            assert_eq!(out.state.cart, from.cart, "{context}: a fixed base moved");
+        }
+        (Base::DiffDrive(cart), BaseCommand::Wheels(w)) => {
+            assert_cart_feasible(cart, from, &out.state, w, ts, context)
+        }
+        (Base::Omni(omni), BaseCommand::Body(v)) => {
+            assert_omni_feasible(omni, from, &out.state, v, ts, context)
+        }
+        (base, command) => panic!("{context}: {command:?} from a {} base", base.kind()),
+    }
+    assert!(out.objective.is_finite());
+    let g = problem.objective(&Vector3::zeros(), &out.state);
+    assert!(g.is_finite());
+}
+
+fn assert_cart_feasible(
+    cart: &DiffDriveCart,
+    from: &RobotState<7>,
+    to: &RobotState<7>,
+    w: WheelSpeeds,
+    ts: f64,
+    context: &str,
+) {
+    assert!(
+        w.left.abs() <= cart.max_wheel_speed && w.right.abs() <= cart.max_wheel_speed,
+        "{context}: wheel speeds {w:?}"
+    );
+    // The pose must be the exact integral of eq. (7) with the reported wheel speeds.
+    let expected = cart.integrate(from.cart, w, ts);
+    let dx = (expected.x - to.cart.x).abs();
+    let dy = (expected.y - to.cart.y).abs();
+    let dpsi = (expected.psi - to.cart.psi).abs();
+    assert!(
+        dx < 1e-12 && dy < 1e-12 && dpsi < 1e-12,
+        "{context}: cart pose off its wheel-speed integral by {dx:e}, {dy:e}, {dpsi:e}"
+    );
+    // And the step itself has no side slip, and the wheel speeds recovered from the two
+    // poses are within limits.
+    let slip = cart.step_residual(from.cart, to.cart);
+    assert!(slip.abs() < 1e-12, "{context}: side slip {slip:e} m");
+    let back = cart.wheel_speeds_between(from.cart, to.cart, ts);
+    assert!(
+        (back.left - w.left).abs() < 1e-6 && (back.right - w.right).abs() < 1e-6,
+        "{context}: wheel speeds recovered from the poses {back:?} differ from {w:?}"
+    );
+    // h of eq. (8) with the velocity of eq. (7) at the start and end headings.
+    for psi in [from.cart.psi, to.cart.psi] {
+        let v: CartVelocity = cart.velocity(psi, w);
+        let h = cart.nonholonomic_residual(psi, v);
+        assert!(h.abs() < 1e-12, "{context}: h = {h:e}");
+    }
+}
+
+/// An omnidirectional step: the body velocity within its box and wheel limits (recomputed
+/// here from the mecanum formula), and the pose the RK4 integral of ẋ = Rz(ψ)·v, ψ̇ = ω.
+fn assert_omni_feasible(
+    omni: &OmniBase,
+    from: &RobotState<7>,
+    to: &RobotState<7>,
+    v: BodyVelocity,
+    ts: f64,
+    context: &str,
+) {
+    let [mx, my, mw] = omni.max_velocity;
+    let tol = 1.0 + 1e-12;
+    assert!(
+        v.vx.abs() <= mx * tol && v.vy.abs() <= my * tol && v.omega.abs() <= mw * tol,
+        "{context}: body velocity {v:?} beyond {:?}",
+        omni.max_velocity
+    );
+    if let Some(w) = omni.mecanum {
+        let k = w.half_length + w.half_width;
+        for s in [
+            v.vx - v.vy - k * v.omega,
+            v.vx + v.vy + k * v.omega,
+            v.vx + v.vy - k * v.omega,
+            v.vx - v.vy + k * v.omega,
+        ] {
+            let speed = (s / w.wheel_radius).abs();
+            assert!(
+                speed <= w.max_wheel_speed * tol,
+                "{context}: mecanum wheel at {speed} rad/s"
+            );
+        }
+    }
+    let f = |p: [f64; 3]| {
+        let (s, c) = p[2].sin_cos();
+        [c * v.vx - s * v.vy, s * v.vx + c * v.vy, v.omega]
+    };
+    let mut p = [from.cart.x, from.cart.y, from.cart.psi];
+    let n = 64;
+    let h = ts / n as f64;
+    for _ in 0..n {
+        let k1 = f(p);
+        let k2 = f(core::array::from_fn(|i| p[i] + 0.5 * h * k1[i]));
+        let k3 = f(core::array::from_fn(|i| p[i] + 0.5 * h * k2[i]));
+        let k4 = f(core::array::from_fn(|i| p[i] + h * k3[i]));
+        for i in 0..3 {
+            p[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    let off = [p[0] - to.cart.x, p[1] - to.cart.y, p[2] - to.cart.psi];
+    assert!(
+        off.iter().all(|d| d.abs() < 1e-11),
+        "{context}: omni pose off its body-velocity integral by {off:?}"
+    );
 }
