@@ -1,0 +1,331 @@
+//! The clearance constraint in every solver: a property test over 10⁵ random ticks (random
+//! obstacles of every kind near the robot, targets inside them, every base kind) and a pillar
+//! the unconstrained arm runs through on the paper's circle.
+
+mod common;
+
+use baornn_core::prelude::*;
+use baornn_core::{ClearanceConstraint, CLEARANCE_OBSTACLES};
+use common::*;
+use mm_kinematics::collision::{
+    clearance, default_cart_footprint, iiwa14_collision_model, Body, Capsule, CollisionModel,
+    HalfSpace, Obstacle, ObstacleSet, OrientedBox, Sphere,
+};
+use mm_kinematics::Base;
+use nalgebra::{Rotation3, Vector3};
+use rand::RngExt;
+
+/// Ticks per solver: three solvers, 10⁵ ticks in all.
+const TICKS_PER_SOLVER: usize = 33_334;
+
+fn clearance_of(problem: &TrackingProblem<7>, state: &RobotState<7>) -> f64 {
+    let c = problem.clearance().expect("a constrained problem");
+    let poses = problem.robot().link_poses(state);
+    clearance(c.model(), &poses, c.obstacles().as_slice())
+        .unwrap()
+        .distance
+}
+
+fn random_vector(rng: &mut Rng, half: f64) -> Vector3<f64> {
+    Vector3::new(
+        rng.random_range(-half..half),
+        rng.random_range(-half..half),
+        rng.random_range(-half..half),
+    )
+}
+
+/// One to four obstacles of random kinds, each placed within 0.7 m (per axis) of a random link origin
+/// of `state` (a half-space through such a point, any direction); with a point inside each
+/// (for the targets).
+fn random_obstacles(
+    rng: &mut Rng,
+    robot: &MobileManipulator<7>,
+    state: &RobotState<7>,
+) -> (ObstacleSet<CLEARANCE_OBSTACLES>, Vec<Vector3<f64>>) {
+    let poses = robot.link_poses(state);
+    let mut set = ObstacleSet::new();
+    let mut inside = Vec::new();
+    for _ in 0..rng.random_range(1..=4) {
+        let link = rng.random_range(0..=robot.dof());
+        let anchor = poses.get(Body::Link(link)).unwrap().translation + random_vector(rng, 0.7);
+        let obstacle = match rng.random_range(0..4) {
+            0 => Obstacle::from(Sphere::new(anchor, rng.random_range(0.02..0.2)).unwrap()),
+            1 => {
+                let b = anchor + random_vector(rng, 0.5);
+                Obstacle::from(Capsule::new(anchor, b, rng.random_range(0.02..0.15)).unwrap())
+            }
+            2 => {
+                let rotation = Rotation3::from_euler_angles(
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                );
+                let half = Vector3::new(
+                    rng.random_range(0.02..0.2),
+                    rng.random_range(0.02..0.2),
+                    rng.random_range(0.02..0.2),
+                );
+                Obstacle::from(OrientedBox::new(anchor, half, *rotation.matrix()).unwrap())
+            }
+            _ => {
+                let normal = random_vector(rng, 1.0).normalize();
+                let offset = normal.dot(&anchor) + rng.random_range(-0.2..0.2);
+                // The solid side is n·x < offset: a point 0.1 m behind the plane.
+                inside.push(normal * (offset - 0.1));
+                set.push(HalfSpace::new(normal, offset).unwrap()).unwrap();
+                continue;
+            }
+        };
+        inside.push(anchor);
+        set.push(obstacle).unwrap();
+    }
+    (set, inside)
+}
+
+/// Random ticks with random obstacles and margins; every returned state keeps
+/// min(margin, clearance(current)) and is feasible, and is never worse than standing still.
+/// The same solver without the constraint, on the same ticks, must break the threshold on
+/// some of them, so the test tests something.
+fn run_property<S: TrackingSolver<7>>(make: impl Fn(u64) -> S, seed: u64, label: &str) {
+    let mut rng = rng(seed);
+    let robots = robots_of_every_base();
+    let mut constrained = make(seed);
+    let mut free = make(seed);
+    let (mut violated_free, mut moved, mut started_below) = (0usize, 0usize, 0usize);
+    let mut worst_slack = f64::INFINITY;
+    for k in 0..TICKS_PER_SOLVER {
+        let robot = robots[k % robots.len()].clone();
+        let ts = [0.01, 0.001, 0.05][rng.random_range(0..3)];
+        let vlim = rng.random_bool(0.5);
+        let plain = TrackingProblem::new(robot, ts)
+            .unwrap()
+            .with_joint_velocity_limits(vlim);
+        let from = random_state(&mut rng, plain.robot());
+        let (obstacles, inside) = random_obstacles(&mut rng, plain.robot(), &from);
+        let target = if rng.random_bool(0.3) {
+            inside[rng.random_range(0..inside.len())]
+        } else {
+            random_target(&mut rng, &from.cart)
+        };
+        let margin = rng.random_range(0.0..0.1);
+        let constraint =
+            ClearanceConstraint::new(iiwa14_collision_model(), obstacles, margin).unwrap();
+        let problem = plain.clone().with_clearance(constraint).unwrap();
+        let threshold = margin.min(clearance_of(&problem, &from));
+        if threshold < margin {
+            started_below += 1;
+        }
+        let context = format!("{label} tick {k} (ts {ts}, vlim {vlim}, margin {margin})");
+
+        let out = constrained.tick(&problem, &from, &target.into()).unwrap();
+        assert_feasible(&problem, &from, &out, &context);
+        let after = clearance_of(&problem, &out.state);
+        assert!(
+            after >= threshold - 1e-12,
+            "{context}: clearance {after} below the threshold {threshold}"
+        );
+        worst_slack = worst_slack.min(after - threshold);
+        assert!(
+            out.objective <= problem.objective(&target, &from) + 1e-15,
+            "{context}: worse than standing still"
+        );
+        if out.state != from {
+            moved += 1;
+        }
+
+        let unconstrained = free.tick(&plain, &from, &target.into()).unwrap();
+        if clearance_of(&problem, &unconstrained.state) < threshold {
+            violated_free += 1;
+        }
+    }
+    println!(
+        "{label}: {TICKS_PER_SOLVER} ticks, {started_below} started below the margin, \
+         constrained moved on {moved}, the unconstrained solver broke the threshold on \
+         {violated_free}; smallest slack {worst_slack:e} m"
+    );
+    assert!(
+        violated_free * 50 > TICKS_PER_SOLVER,
+        "{label}: the unconstrained solver broke the threshold on only {violated_free} ticks"
+    );
+    // Both regimes: ticks that must keep the margin, and ticks that may not get closer.
+    assert!(
+        started_below * 10 > TICKS_PER_SOLVER
+            && (TICKS_PER_SOLVER - started_below) * 10 > TICKS_PER_SOLVER,
+        "{label}: {started_below} of {TICKS_PER_SOLVER} ticks started below the margin"
+    );
+    assert!(
+        moved * 4 > TICKS_PER_SOLVER,
+        "{label}: the constrained solver moved on only {moved} ticks"
+    );
+}
+
+#[test]
+fn baornn_keeps_the_clearance_over_random_ticks() {
+    run_property(
+        |seed| {
+            Baornn::<7>::new(
+                BaornnParams {
+                    iterations: 3,
+                    ..BaornnParams::default()
+                },
+                seed,
+            )
+            .unwrap()
+        },
+        11,
+        "baornn",
+    );
+}
+
+#[test]
+fn pso_keeps_the_clearance_over_random_ticks() {
+    run_property(
+        |seed| {
+            let params = PsoParams {
+                swarm_size: Some(8),
+                max_iterations: Some(4),
+                ..PsoParams::default()
+            };
+            Pso::<7, 8>::new(params, seed).unwrap()
+        },
+        12,
+        "pso",
+    );
+}
+
+#[test]
+fn dls_keeps_the_clearance_over_random_ticks() {
+    run_property(
+        |_| {
+            Dls::<7>::new(DlsParams {
+                iterations: 2,
+                ..DlsParams::default()
+            })
+            .unwrap()
+        },
+        13,
+        "dls",
+    );
+}
+
+#[test]
+fn a_bad_margin_or_a_model_of_another_arm_is_a_typed_error() {
+    let model = iiwa14_collision_model::<16>();
+    for margin in [-0.01, f64::NAN, f64::INFINITY] {
+        assert_eq!(
+            ClearanceConstraint::new(model, ObstacleSet::new(), margin),
+            Err(CoreError::InvalidParameter { name: "margin" })
+        );
+    }
+    let problem = TrackingProblem::new(iiwa14::<7>(), 0.01).unwrap();
+    let six = ClearanceConstraint::new(CollisionModel::new(6), ObstacleSet::new(), 0.05).unwrap();
+    assert!(matches!(
+        problem.clone().with_clearance(six),
+        Err(CoreError::Geometry(_))
+    ));
+    assert!(problem.clearance().is_none());
+}
+
+/// The pillar: a vertical capsule of radius 5 cm at (1.1, 0) m, inside the paper's circle
+/// (0.4 m from the reference path) where the arm sweeps over it; the cart stays at least
+/// 0.5 m from its axis. Found by running the unconstrained BAORNN (8 iterations) and DLS
+/// along `Circle::paper()` for pillars on a 10 cm grid and computing the clearance along the
+/// runs.
+const PILLAR: [f64; 2] = [1.1, 0.0];
+const PILLAR_RADIUS: f64 = 0.05;
+const MARGIN: f64 = 0.05;
+
+fn pillar_constraint(robot: &MobileManipulator<7>) -> ClearanceConstraint {
+    let mut model = iiwa14_collision_model::<16>();
+    let Base::DiffDrive(cart) = robot.base() else {
+        panic!("the paper's robot is on a cart");
+    };
+    model
+        .push(Body::Cart, default_cart_footprint(cart))
+        .unwrap();
+    let mut obstacles = ObstacleSet::new();
+    let [x, y] = PILLAR;
+    obstacles
+        .push(
+            Capsule::new(
+                Vector3::new(x, y, 0.0),
+                Vector3::new(x, y, 2.5),
+                PILLAR_RADIUS,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+    ClearanceConstraint::new(model, obstacles, MARGIN).unwrap()
+}
+
+/// Runs `solver` along the paper's circle; returns (settled mean error, smallest clearance
+/// to the pillar over the run, measured with the pillar's constraint).
+fn pillar_run(
+    problem: &TrackingProblem<7>,
+    measure: &TrackingProblem<7>,
+    solver: &mut dyn TrackingSolver<7>,
+) -> (f64, f64) {
+    let mut min_clearance = f64::INFINITY;
+    let summary = track(
+        problem,
+        solver,
+        &Circle::paper(),
+        &problem.robot().home(),
+        &TrackingOptions::default(),
+        |record| min_clearance = min_clearance.min(clearance_of(measure, &record.state)),
+    )
+    .unwrap();
+    (summary.metrics.settled.mean_objective, min_clearance)
+}
+
+#[test]
+fn a_pillar_the_unconstrained_arm_runs_through_keeps_its_margin() {
+    let free = TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap();
+    let constrained = free
+        .clone()
+        .with_clearance(pillar_constraint(free.robot()))
+        .unwrap();
+    assert!(clearance_of(&constrained, &free.robot().home()) >= MARGIN);
+    for name in ["baornn", "pso", "dls"] {
+        let make = || -> Box<dyn TrackingSolver<7>> {
+            match name {
+                "baornn" => Box::new(
+                    Baornn::<7>::new(
+                        BaornnParams {
+                            iterations: 8,
+                            ..BaornnParams::paper()
+                        },
+                        1,
+                    )
+                    .unwrap(),
+                ),
+                "pso" => Box::new(
+                    Pso::<7, 8>::new(
+                        PsoParams {
+                            swarm_size: Some(8),
+                            max_iterations: Some(4),
+                            ..PsoParams::default()
+                        },
+                        1,
+                    )
+                    .unwrap(),
+                ),
+                _ => Box::new(Dls::<7>::new(DlsParams::default()).unwrap()),
+            }
+        };
+        let (e_free, c_free) = pillar_run(&free, &constrained, make().as_mut());
+        let (e_kept, c_kept) = pillar_run(&constrained, &constrained, make().as_mut());
+        println!(
+            "{name}: without the constraint settled error {e_free:.6} m, min clearance \
+             {c_free:.4} m; with it {e_kept:.6} m, min clearance {c_kept:.4} m (margin {MARGIN})"
+        );
+        assert!(
+            c_free < MARGIN,
+            "{name}: the unconstrained run keeps {c_free} m: the pillar tests nothing"
+        );
+        assert!(
+            c_kept >= MARGIN - 1e-12,
+            "{name}: the constrained run came within {c_kept} m"
+        );
+    }
+}
