@@ -127,3 +127,53 @@ fn track_does_not_allocate() {
         assert_eq!(allocations, 0, "{}", trajectory.name());
     }
 }
+
+#[test]
+fn ticks_with_a_clearance_constraint_do_not_allocate() {
+    use baornn_core::mm_kinematics::collision::{
+        iiwa14_collision_model, Capsule, HalfSpace, ObstacleSet,
+    };
+    use baornn_core::ClearanceConstraint;
+    use nalgebra::Vector3;
+    // A pillar the arm sweeps over on the circle (see baornn-core's tests/clearance.rs) and a
+    // floor: the admissibility tests reject candidates, and DLS backs off.
+    let mut obstacles = ObstacleSet::new();
+    obstacles
+        .push(
+            Capsule::new(
+                Vector3::new(1.1, 0.0, 0.0),
+                Vector3::new(1.1, 0.0, 2.5),
+                0.05,
+            )
+            .unwrap(),
+        )
+        .unwrap();
+    obstacles
+        .push(HalfSpace::new(Vector3::z(), 0.05).unwrap())
+        .unwrap();
+    let constraint = ClearanceConstraint::new(iiwa14_collision_model(), obstacles, 0.05).unwrap();
+    let problem = TrackingProblem::paper(iiwa14::<7>(), 0.01)
+        .unwrap()
+        .with_clearance(constraint)
+        .unwrap();
+    let mut baornn = Baornn::<7>::new(
+        BaornnParams {
+            iterations: 8,
+            ..BaornnParams::paper()
+        },
+        5,
+    )
+    .unwrap();
+    assert_eq!(allocations_over_ticks(&problem, &mut baornn), 0);
+    // A small swarm: every particle is tested each iteration, and MATLAB's defaults make
+    // 10^4 such ticks take minutes in a dev build.
+    let params = PsoParams {
+        swarm_size: Some(20),
+        max_iterations: Some(10),
+        ..PsoParams::default()
+    };
+    let mut pso = Pso::<7, 20>::new(params, 6).unwrap();
+    assert_eq!(allocations_over_ticks(&problem, &mut pso), 0);
+    let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
+    assert_eq!(allocations_over_ticks(&problem, &mut dls), 0);
+}
