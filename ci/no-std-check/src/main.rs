@@ -94,8 +94,8 @@ fn collision(robot: &mm_kinematics::MobileManipulator<7>, state: &RobotState<7>)
     total
 }
 
-/// One tick of each solver on the paper's circle, from home, and a DLS tick of the pose
-/// task (its 6 × 6 algebra included).
+/// One tick of each solver on the paper's circle, from home, BAORNN and DLS ticks with a
+/// clearance constraint, and a DLS tick of the pose task (its 6 × 6 algebra included).
 #[cfg(feature = "solvers")]
 fn solvers() -> f64 {
     use baornn_core::{Baornn, BaornnParams, Circle, Dls, DlsParams, Pso, PsoParams};
@@ -110,6 +110,30 @@ fn solvers() -> f64 {
     if let Ok(mut baornn) = Baornn::new(BaornnParams::paper(), black_box(42)) {
         if let Ok(out) = baornn.tick(&problem, &start, &target.into()) {
             total += out.objective;
+        }
+    }
+    // The clearance constraint (a pillar): its per-candidate test in BAORNN and DLS.
+    let mut pillar = ObstacleSet::new();
+    let a = black_box(Vector3::new(1.1, 0.0, 0.0));
+    if let Ok(c) = Capsule::new(a, a + Vector3::z() * 2.5, 0.05) {
+        let _ = pillar.push(c);
+    }
+    let constrained = baornn_core::ClearanceConstraint::new(
+        iiwa14_collision_model(),
+        pillar,
+        black_box(0.05),
+    )
+    .and_then(|c| problem.clone().with_clearance(c));
+    if let Ok(constrained) = constrained {
+        if let Ok(mut baornn) = Baornn::new(BaornnParams::paper(), black_box(43)) {
+            if let Ok(out) = baornn.tick(&constrained, &start, &target.into()) {
+                total += out.objective;
+            }
+        }
+        if let Ok(mut dls) = Dls::<7>::new(DlsParams::default()) {
+            if let Ok(out) = dls.tick(&constrained, &start, &target.into()) {
+                total += out.objective;
+            }
         }
     }
     if let Ok(mut pso) = Pso::<7, 100>::new(PsoParams::default(), black_box(42)) {
