@@ -161,51 +161,17 @@ fn run_property<S: TrackingSolver<7>>(make: impl Fn(u64) -> S, seed: u64, label:
 
 #[test]
 fn baornn_keeps_the_clearance_over_random_ticks() {
-    run_property(
-        |seed| {
-            Baornn::<7>::new(
-                BaornnParams {
-                    iterations: 3,
-                    ..BaornnParams::default()
-                },
-                seed,
-            )
-            .unwrap()
-        },
-        11,
-        "baornn",
-    );
+    run_property(small_baornn, 11, "baornn");
 }
 
 #[test]
 fn pso_keeps_the_clearance_over_random_ticks() {
-    run_property(
-        |seed| {
-            let params = PsoParams {
-                swarm_size: Some(8),
-                max_iterations: Some(4),
-                ..PsoParams::default()
-            };
-            Pso::<7, 8>::new(params, seed).unwrap()
-        },
-        12,
-        "pso",
-    );
+    run_property(small_pso, 12, "pso");
 }
 
 #[test]
 fn dls_keeps_the_clearance_over_random_ticks() {
-    run_property(
-        |_| {
-            Dls::<7>::new(DlsParams {
-                iterations: 2,
-                ..DlsParams::default()
-            })
-            .unwrap()
-        },
-        13,
-        "dls",
-    );
+    run_property(small_dls, 13, "dls");
 }
 
 #[test]

@@ -41,52 +41,18 @@ fn run_property<S: TrackingSolver<7>>(
 
 #[test]
 fn baornn_states_are_feasible_over_1e5_random_ticks() {
-    run_property(
-        |seed| {
-            let params = BaornnParams {
-                iterations: 3,
-                ..BaornnParams::default()
-            };
-            Baornn::<7>::new(params, seed).unwrap()
-        },
-        100_000,
-        1,
-        "baornn",
-    );
+    run_property(small_baornn, 100_000, 1, "baornn");
 }
 
 #[test]
 fn pso_states_are_feasible_over_1e5_random_ticks() {
     // A small swarm and budget keep 10^5 ticks quick; the default sizes are covered below.
-    run_property(
-        |seed| {
-            let params = PsoParams {
-                swarm_size: Some(8),
-                max_iterations: Some(4),
-                ..PsoParams::default()
-            };
-            Pso::<7, 8>::new(params, seed).unwrap()
-        },
-        100_000,
-        2,
-        "pso",
-    );
+    run_property(small_pso, 100_000, 2, "pso");
 }
 
 #[test]
 fn dls_states_are_feasible_over_1e5_random_ticks() {
-    run_property(
-        |_| {
-            Dls::<7>::new(DlsParams {
-                iterations: 2,
-                ..DlsParams::default()
-            })
-            .unwrap()
-        },
-        100_000,
-        4,
-        "dls",
-    );
+    run_property(small_dls, 100_000, 4, "dls");
 }
 
 #[test]

@@ -212,3 +212,32 @@ fn assert_omni_feasible(
         "{context}: omni pose off its body-velocity integral by {off:?}"
     );
 }
+
+/// The solvers of the property tests, sized so that 10^5 ticks stay quick: BAORNN with 3
+/// iterations, PSO with 8 particles × 4 iterations, DLS with 2 iterations.
+pub fn small_baornn(seed: u64) -> Baornn<7> {
+    let params = BaornnParams {
+        iterations: 3,
+        ..BaornnParams::default()
+    };
+    Baornn::<7>::new(params, seed).unwrap()
+}
+
+/// See [`small_baornn`].
+pub fn small_pso(seed: u64) -> Pso<7, 8> {
+    let params = PsoParams {
+        swarm_size: Some(8),
+        max_iterations: Some(4),
+        ..PsoParams::default()
+    };
+    Pso::<7, 8>::new(params, seed).unwrap()
+}
+
+/// See [`small_baornn`].
+pub fn small_dls(_seed: u64) -> Dls<7> {
+    Dls::<7>::new(DlsParams {
+        iterations: 2,
+        ..DlsParams::default()
+    })
+    .unwrap()
+}
