@@ -1,6 +1,8 @@
 //! One tick of each solver at a realistic tracking state: `baornn/iteration`,
 //! `baornn/iteration_pose`, `baornn/tick_paper`, `pso/tick_default`, `dls/tick` and
-//! `dls/tick_pose`; and one objective evaluation, `objective/position` and `objective/pose`
+//! `dls/tick_pose`; the same BAORNN iteration and DLS tick with a clearance constraint,
+//! `baornn/iteration_obstacles` and `dls/tick_obstacles` (the pillar of baornn-core's
+//! `tests/clearance.rs` and a floor, margin 5 cm); and one objective evaluation, `objective/position` and `objective/pose`
 //! (target: a pose objective costs at most 1.5× a position objective).
 //!
 //! Every tick is the next tick of a run along the paper's circle, started 2 s in (after the
@@ -27,6 +29,26 @@ fn circle() -> PaperTrajectory {
 fn circle_down() -> WithRotation<Circle> {
     let down = Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     WithRotation::new(Circle::paper(), down).unwrap()
+}
+
+/// The paper's problem with a clearance constraint: the built-in iiwa14 collision model, the
+/// pillar the unconstrained arm sweeps through on the circle (see baornn-core's
+/// `tests/clearance.rs`) and a floor 5 cm up, margin 5 cm.
+fn obstacle_problem() -> TrackingProblem<7> {
+    use baornn_core::mm_kinematics::collision::{
+        iiwa14_collision_model, Capsule, HalfSpace, ObstacleSet,
+    };
+    let mut obstacles = ObstacleSet::new();
+    let foot = Vector3::new(1.1, 0.0, 0.0);
+    obstacles
+        .push(Capsule::new(foot, foot + Vector3::z() * 2.5, 0.05).unwrap())
+        .unwrap();
+    obstacles
+        .push(HalfSpace::new(Vector3::z(), 0.05).unwrap())
+        .unwrap();
+    let constraint =
+        baornn_core::ClearanceConstraint::new(iiwa14_collision_model(), obstacles, 0.05).unwrap();
+    paper_problem().with_clearance(constraint).unwrap()
 }
 
 fn pose_problem() -> TrackingProblem<7, TaskObjective<7>> {
@@ -111,6 +133,18 @@ fn baornn(c: &mut Criterion<BenchClock>) {
         })
     });
 
+    let solver = Baornn::<7>::new(params(ITERATIONS_PER_TICK), SEED).unwrap();
+    let mut tracker = SteadyTracker::new(obstacle_problem(), solver, &circle(), 2.0);
+    group.bench_function("iteration_obstacles", |b| {
+        b.iter_custom(|ticks| {
+            let clock = Stopwatch::start(kind);
+            for _ in 0..ticks {
+                std::hint::black_box(tracker.tick());
+            }
+            clock.elapsed() / ITERATIONS_PER_TICK
+        })
+    });
+
     let solver = Baornn::<7>::new(BaornnParams::paper(), SEED).unwrap();
     let mut tracker = SteadyTracker::new(paper_problem(), solver, &circle(), 2.0);
     group.bench_function("tick_paper", |b| b.iter(|| tracker.tick()));
@@ -135,6 +169,9 @@ fn dls(c: &mut Criterion<BenchClock>) {
     let solver = Dls::<7>::new(DlsParams::default()).unwrap();
     let mut tracker = SteadyTracker::new(pose_problem(), solver, &circle_down(), 2.0);
     group.bench_function("tick_pose", |b| b.iter(|| tracker.tick()));
+    let solver = Dls::<7>::new(DlsParams::default()).unwrap();
+    let mut tracker = SteadyTracker::new(obstacle_problem(), solver, &circle(), 2.0);
+    group.bench_function("tick_obstacles", |b| b.iter(|| tracker.tick()));
     group.finish();
 }
 
