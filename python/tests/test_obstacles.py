@@ -201,3 +201,43 @@ def test_bad_state(robot):
         robot.clearance(robot.home()[:5], [])
     with pytest.raises(ValueError, match="^state"):
         robot.clearance(np.full(10, NAN), [])
+
+
+# The pillar of baornn-core's tests/clearance.rs: the unconstrained arm sweeps through it on
+# the paper's circle.
+PILLAR = baornn.Capsule([1.1, 0.0, 0.0], [1.1, 0.0, 2.5], 0.05)
+
+
+@pytest.mark.parametrize("solver", ["baornn", "pso", "dls"])
+def test_track_keeps_the_clearance_to_a_pillar(solver):
+    robot = baornn.iiwa14()
+    small = {"swarm_size": 8, "iterations": 4} if solver == "pso" else {}
+    path = baornn.paper_trajectories()["circle"]
+    free = baornn.track(robot, path, duration=20.0, solver=solver, preset="paper", seed=1, **small)
+    kept = baornn.track(robot, path, duration=20.0, solver=solver, preset="paper", seed=1,
+                        obstacles=[PILLAR], clearance=0.05, **small)
+    def smallest(run):
+        return min(robot.clearance(s, [PILLAR]) for s in run.states)
+    assert smallest(free) < 0.05, "the pillar must be in the unconstrained run's way"
+    assert smallest(kept) >= 0.05 - 1e-12
+    # The Controller takes the same keywords and gives the same ticks.
+    c = baornn.Controller(robot, solver=solver, preset="paper", seed=1, obstacles=[PILLAR],
+                          clearance=0.05, **small)
+    for k in range(50):
+        np.testing.assert_array_equal(c.step(path((k + 1) * 0.01)).state,
+                                      kept.states[k])
+
+
+def test_clearance_keywords_are_checked():
+    robot = baornn.iiwa14()
+    with pytest.raises(ValueError, match="clearance"):
+        baornn.Controller(robot, obstacles=[PILLAR], clearance=-0.1)
+    with pytest.raises(ValueError, match="clearance"):
+        baornn.Controller(robot, clearance=0.05)
+    with pytest.raises(ValueError, match="obstacles"):
+        baornn.Controller(robot, obstacles=[PILLAR] * 17)
+    with pytest.raises(TypeError, match="obstacles"):
+        baornn.Controller(robot, obstacles=[1.0])
+    two = baornn.MobileManipulator.from_urdf(TWO_LINK, "l2", "base")
+    with pytest.raises(ValueError, match="obstacles"):
+        baornn.Controller(two, obstacles=[PILLAR])

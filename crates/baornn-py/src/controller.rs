@@ -139,6 +139,11 @@ impl PyStepResult {
 /// of a null-space task) and `base_weight` (a weight on base motion against arm motion)
 /// add to it as g = √(e_p² + (w_r e_r)² + (w_q e_q)² + (w_b e_b)²). The pose and axis tasks
 /// need a target rotation: `step(target, rotation=R)` or a trajectory `with_rotation`.
+///
+/// Obstacles (iiwa14 only, its built-in collision model): `obstacles` (a list of at most 16
+/// `Sphere`, `Capsule`, `Box`, `HalfSpace`) with `clearance` (margin, metres, default 0)
+/// make the clearance a hard constraint of every solver: no returned state comes closer than
+/// the margin, or than the current state when it is already closer.
 #[pyclass(name = "Controller", module = "baornn")]
 pub struct PyController {
     robot: Py<PyMobileManipulator>,

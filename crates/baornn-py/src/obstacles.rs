@@ -310,6 +310,11 @@ fn read_obstacle(item: &Bound<'_, PyAny>) -> Option<Obstacle> {
     None
 }
 
+/// Whether `robot`'s arm is the built-in iiwa14 (which has a built-in collision model).
+pub(crate) fn is_iiwa14(robot: &mm_kinematics::MobileManipulator<CAPACITY>) -> bool {
+    robot.arm() == iiwa14_arm()
+}
+
 /// The built-in iiwa14 chain in the Python robot's capacity, built once.
 fn iiwa14_arm() -> &'static SerialChain<CAPACITY> {
     static ARM: OnceLock<SerialChain<CAPACITY>> = OnceLock::new();

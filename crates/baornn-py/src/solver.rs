@@ -5,6 +5,8 @@ use baornn_core::{
     Baornn, BaornnParams, CoreError, Dls, DlsParams, IterationScaling, Pso, PsoParams, StepRule,
     Task, TaskObjective, TrackingProblem, TrackingSolver,
 };
+use baornn_core::{ClearanceConstraint, CLEARANCE_OBSTACLES};
+use mm_kinematics::collision::{iiwa14_collision_model, ObstacleSet};
 use mm_kinematics::MobileManipulator;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -20,7 +22,7 @@ pub const SWARM_CAPACITY: usize = 128;
 /// The solvers `solver=` accepts: the paper's method, its reference, and a Jacobian baseline.
 pub const SOLVERS: [&str; 3] = ["baornn", "pso", "dls"];
 
-const COMMON_PARAMS: [&str; 8] = [
+const COMMON_PARAMS: [&str; 10] = [
     "joint_velocity_limits",
     "task",
     "rotation_weight",
@@ -29,6 +31,8 @@ const COMMON_PARAMS: [&str; 8] = [
     "posture_weight",
     "base_weight",
     "max_duration",
+    "obstacles",
+    "clearance",
 ];
 
 /// The tasks `task=` accepts.
@@ -108,6 +112,9 @@ pub(crate) struct SolverConfig {
     pub pso: PsoParams,
     pub dls: DlsParams,
     pub objective: ObjectiveArgs,
+    /// `obstacles=` (None: no clearance constraint) and `clearance=` (the margin, metres).
+    pub obstacles: Option<Vec<mm_kinematics::Obstacle>>,
+    pub clearance: Option<f64>,
 }
 
 /// A built solver.
@@ -221,6 +228,8 @@ impl SolverConfig {
             pso: PsoParams::default(),
             dls: DlsParams::default(),
             objective: ObjectiveArgs::default(),
+            obstacles: None,
+            clearance: None,
         };
         if let Some(it) = iterations.filter(|it| !it.is_none()) {
             let n = extract_u32(it, "iterations")?;
@@ -301,8 +310,21 @@ impl SolverConfig {
                     self.pso.max_duration = d;
                     self.dls.max_duration = d;
                 }
+                "obstacles" if !none => {
+                    self.obstacles = Some(crate::obstacles::read_obstacles(&value, name)?);
+                }
+                "clearance" if !none => {
+                    let c = extract_f64(&value, name)?;
+                    if !(c.is_finite() && c >= 0.0) {
+                        return Err(value_error(
+                            name,
+                            format!("must be finite and >= 0 metres, got {c}"),
+                        ));
+                    }
+                    self.clearance = Some(c);
+                }
                 "rotation_weight" | "posture_weight" | "base_weight" | "axis" | "posture"
-                | "max_duration" => {}
+                | "max_duration" | "obstacles" | "clearance" => {}
                 "joint_velocity_limits" => {
                     self.joint_velocity_limits = value
                         .extract::<bool>()
@@ -433,9 +455,52 @@ impl SolverConfig {
         o = o
             .with_base_weight(a.base_weight)
             .map_err(|e| core_error("base_weight", e))?;
-        Ok(problem
+        let problem = problem
             .with_joint_velocity_limits(self.joint_velocity_limits)
-            .with_objective(o))
+            .with_objective(o);
+        self.with_clearance(robot, problem)
+    }
+
+    /// The problem with the clearance constraint of `obstacles=` / `clearance=`, if given.
+    fn with_clearance(
+        &self,
+        robot: &MobileManipulator<CAPACITY>,
+        problem: Problem,
+    ) -> PyResult<Problem> {
+        let Some(obstacles) = &self.obstacles else {
+            if self.clearance.is_some() {
+                return Err(value_error(
+                    "clearance",
+                    "needs obstacles= (a list of shapes)",
+                ));
+            }
+            return Ok(problem);
+        };
+        if !crate::obstacles::is_iiwa14(robot) {
+            return Err(value_error(
+                "obstacles",
+                "a clearance constraint needs the built-in collision model, which only the \
+                 iiwa14 has",
+            ));
+        }
+        let mut set = ObstacleSet::<CLEARANCE_OBSTACLES>::new();
+        for o in obstacles {
+            set.push(*o).map_err(|_| {
+                value_error(
+                    "obstacles",
+                    format!(
+                        "at most {CLEARANCE_OBSTACLES} obstacles, got {}",
+                        obstacles.len()
+                    ),
+                )
+            })?;
+        }
+        let margin = self.clearance.unwrap_or(0.0);
+        let constraint = ClearanceConstraint::new(iiwa14_collision_model(), set, margin)
+            .map_err(|e| core_error("clearance", e))?;
+        problem
+            .with_clearance(constraint)
+            .map_err(|e| core_error("obstacles", e))
     }
 
     /// A fresh solver seeded with `self.seed`.
