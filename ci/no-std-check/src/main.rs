@@ -118,12 +118,9 @@ fn solvers() -> f64 {
     if let Ok(c) = Capsule::new(a, a + Vector3::z() * 2.5, 0.05) {
         let _ = pillar.push(c);
     }
-    let constrained = baornn_core::ClearanceConstraint::new(
-        iiwa14_collision_model(),
-        pillar,
-        black_box(0.05),
-    )
-    .and_then(|c| problem.clone().with_clearance(c));
+    let constrained =
+        baornn_core::ClearanceConstraint::new(iiwa14_collision_model(), pillar, black_box(0.05))
+            .and_then(|c| problem.clone().with_clearance(c));
     if let Ok(constrained) = constrained {
         if let Ok(mut baornn) = Baornn::new(BaornnParams::paper(), black_box(43)) {
             if let Ok(out) = baornn.tick(&constrained, &start, &target.into()) {
