@@ -4,8 +4,6 @@
 use mm_kinematics::collision::{Capsule, HalfSpace, Obstacle, OrientedBox, Sphere};
 use mm_kinematics::{MobileManipulator, RobotState};
 use nalgebra::{Rotation3, Vector3};
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// A floor and a wall (half-spaces), a table top and a tilted shelf (boxes), a pillar and a
 /// pipe (capsules) and two balls, all within reach of an iiwa14 on a cart near the origin.
@@ -25,25 +23,18 @@ pub fn eight_obstacles() -> [Obstacle; 8] {
     .map(|o| o.expect("the scene's obstacles are valid"))
 }
 
-/// `n` seeded random states: the cart within 0.3 m of the origin with any heading, the
-/// joints uniform within their limits.
+/// `n` seeded random states: [`state_ring`](crate::state_ring)'s joints (uniform within
+/// their limits) and headings, with the cart brought within 0.3 m of the origin.
 pub fn scene_states<const N: usize>(
     robot: &MobileManipulator<N>,
     n: usize,
     seed: u64,
 ) -> Vec<RobotState<N>> {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let (lower, upper) = (robot.arm().lower(), robot.arm().upper());
-    (0..n)
-        .map(|_| {
-            let mut s = robot.home();
-            s.cart.x = rng.random_range(-0.3..0.3);
-            s.cart.y = rng.random_range(-0.3..0.3);
-            s.cart.psi = rng.random_range(-core::f64::consts::PI..core::f64::consts::PI);
-            for i in 0..robot.dof() {
-                s.q[i] = rng.random_range(lower[i]..upper[i]);
-            }
-            s
-        })
-        .collect()
+    let mut states = crate::state_ring(robot, n, seed);
+    for s in &mut states {
+        // state_ring spreads the cart over ±5 m.
+        s.cart.x *= 0.06;
+        s.cart.y *= 0.06;
+    }
+    states
 }

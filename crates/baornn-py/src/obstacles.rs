@@ -15,7 +15,7 @@ use nalgebra::{Matrix3, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
-use crate::args::{finite, read_matrix, read_vector, type_error, value_error};
+use crate::args::{finite, read_matrix, read_vector, type_error, type_name, value_error};
 use crate::robot::{PyMobileManipulator, CAPACITY};
 
 /// Shape capacity of a Python collision model.
@@ -258,13 +258,6 @@ impl PyHalfSpace {
             self.offset()
         )
     }
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "object".to_owned())
 }
 
 /// The obstacles of a Python iterable of `Sphere`, `Capsule`, `Box` and `HalfSpace`.
