@@ -324,10 +324,12 @@ fn clearance_equals_brute_force_over_all_pairs() {
         if want < 0.0 {
             below_zero += 1;
         }
-        for threshold in [want - 1e-9, want + 1e-9, 0.05, -0.1] {
+        // The threshold form decides exactly what the value says, the value itself included
+        // (a solver's current state must stay admissible against its own clearance).
+        for threshold in [got.distance, want - 1e-9, want + 1e-9, 0.05, -0.1] {
             assert_eq!(
                 clearance_at_least(&model, &poses, &obstacles, threshold).unwrap(),
-                want >= threshold,
+                got.distance >= threshold,
                 "case {case}, threshold {threshold}, clearance {want}"
             );
         }

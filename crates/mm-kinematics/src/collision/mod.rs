@@ -10,6 +10,16 @@
 //!   attains it; [`clearance_at_least`] the same decided against a threshold, stopping early
 //!   (what a solver's admissibility test needs).
 //!
+//! # In a solver
+//!
+//! Per tick, `c0 = clearance(&model, &robot.link_poses(&current), obstacles)?.distance` and
+//! `threshold = margin.min(c0)`; per candidate state `s`,
+//! `clearance_at_least(&model, &robot.link_poses(&s), obstacles, threshold)?` decides
+//! admissibility. It agrees exactly with `clearance(..).distance >= threshold` (the same
+//! formulas, and true lower bounds in the broad phase), so the current state is always
+//! admissible against its own clearance, and a state below the margin can only be left for
+//! one with at least as much clearance.
+//!
 //! Distances are exact for every primitive pair (see [`distance`] for what a negative value
 //! means). A bounding-sphere test skips pairs that cannot beat the smallest distance found so
 //! far (or the threshold); it is a true lower bound, so the result is unchanged by it.
