@@ -15,8 +15,15 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-const PAIRS: usize = 10_000;
 const TOL: f64 = 1e-9;
+
+/// Pairs per kind: 10⁴, or `COLLISION_PAIRS` for a longer run.
+fn pairs() -> usize {
+    std::env::var("COLLISION_PAIRS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10_000)
+}
 
 type V = Vector3<f64>;
 
@@ -237,7 +244,7 @@ fn check_kind(seed: u64, robot_sphere: bool, kind: u32) -> (usize, usize) {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let (mut inside, mut near) = (0, 0);
     let mut worst = 0.0f64;
-    for case in 0..PAIRS {
+    for case in 0..pairs() {
         let (o, reference, core) = obstacle(&mut rng, kind);
         let (a, b) = if robot_sphere {
             let c = if rng.random_bool(0.3) {
@@ -275,8 +282,8 @@ fn check_kind(seed: u64, robot_sphere: bool, kind: u32) -> (usize, usize) {
 }
 
 fn check_covered((inside, near): (usize, usize)) {
-    assert!(inside > PAIRS / 50, "only {inside} overlapping pairs");
-    assert!(near > PAIRS / 500, "only {near} pairs near contact");
+    assert!(inside > pairs() / 50, "only {inside} overlapping pairs");
+    assert!(near > pairs() / 500, "only {near} pairs near contact");
 }
 
 #[test]
@@ -323,7 +330,7 @@ fn capsule_against_half_space() {
 #[test]
 fn capsule_pair_function_matches_reference() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
-    for _ in 0..PAIRS {
+    for _ in 0..pairs() {
         let (p, q) = segment(&mut rng, None);
         let (a, b) = segment(&mut rng, Some((p, q)));
         let (r1, r2) = (radius(&mut rng), radius(&mut rng));
