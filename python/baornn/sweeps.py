@@ -48,10 +48,6 @@ from urllib.parse import urlsplit
 
 import baornn
 
-#: The keys a config may hold besides `track`'s keyword arguments.
-CONFIG_KEYS = ("robot", "trajectory")
-#: `track`'s keyword arguments that are not solver parameters.
-TRACK_KEYS = ("duration", "solver", "ts", "seed", "iterations", "preset", "state")
 #: Seconds to wait for a scheduler to answer before giving up.
 CONNECT_TIMEOUT = 5.0
 
@@ -220,15 +216,6 @@ def _reachable(host: str, port: int, what: str, timeout: float) -> None:
         ) from None
 
 
-def describe(spec) -> str:
-    """A short name of an executor spec, for logs and the output's config."""
-    if spec is None:
-        return "local"
-    if isinstance(spec, str):
-        return spec
-    return type(spec).__name__
-
-
 def parse(spec) -> tuple[str, Any]:
     """Checks an executor spec without connecting: returns (kind, detail). Raises ValueError
     for anything but None, "local", "dask://HOST:PORT", "ray", "ray://HOST:PORT" or an
@@ -395,10 +382,6 @@ def _opened(spec, jobs):
             yield pool
 
 
-def _fmt_eta(seconds: float) -> str:
-    return f"{seconds:.0f} s"
-
-
 class Progress:
     """Lines for a log when no bar is shown (stderr not a terminal): done/total, what just
     finished, the time so far and an estimate of the time left from the costs done."""
@@ -419,7 +402,7 @@ class Progress:
             elapsed = now - self.start
             left = elapsed * (self.total - self.done) / max(self.done, 1e-12)
             self.log(f"[{done}/{total}] {text}; {elapsed:.0f} s elapsed, about "
-                     f"{_fmt_eta(left)} left")
+                     f"{left:.0f} s left")
 
 
 def add_executor_argument(parser) -> None:
