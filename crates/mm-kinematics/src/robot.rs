@@ -19,6 +19,12 @@ fn planar_to_world(pose: CartPose, (s, c): (f64, f64), p: Vector3<f64>) -> Vecto
     Vector3::new(pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y, p.z)
 }
 
+/// A direction of the base frame in the world: `Rz(ψ)·v`, given `(sin ψ, cos ψ)`.
+#[inline(always)]
+fn heading_rotation((s, c): (f64, f64)) -> impl Fn(Vector3<f64>) -> Vector3<f64> {
+    move |v: Vector3<f64>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+}
+
 /// The base frame's world pose.
 fn base_isometry(pose: CartPose) -> Isometry3<f64> {
     Isometry3::from_parts(
@@ -257,8 +263,7 @@ impl<const N: usize> MobileManipulator<N> {
         base_columns: &mut [Vector3<f64>; 3],
     ) -> (Vector3<f64>, usize) {
         let p = self.mounted.position_jacobian(&state.q, joint_columns);
-        let (s, c) = sin_cos(state.cart.psi);
-        let rot = |v: Vector3<f64>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
+        let rot = heading_rotation(sin_cos(state.cart.psi));
         for col in joint_columns.iter_mut().take(self.dof()) {
             *col = rot(*col);
         }

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::{MobileManipulator, RobotState};
+use super::{heading_rotation, planar_to_world, MobileManipulator, RobotState};
 use crate::math::sin_cos;
 
 /// The world tip pose and its 6-row Jacobian: rows are linear velocity, then angular
@@ -29,12 +29,6 @@ pub struct PoseJacobian<const N: usize> {
 }
 
 impl<const N: usize> MobileManipulator<N> {
-    #[inline(always)]
-    fn heading_rotation(state: &RobotState<N>) -> impl Fn(Vector3<f64>) -> Vector3<f64> {
-        let (s, c) = sin_cos(state.cart.psi);
-        move |v: Vector3<f64>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
-    }
-
     /// World tip position (equal to [`forward`](Self::forward), bit for bit) and the `K`
     /// tip-frame directions `dirs` in the world frame (see
     /// [`SerialChain::tip_position_directions`](crate::SerialChain::tip_position_directions)).
@@ -45,14 +39,13 @@ impl<const N: usize> MobileManipulator<N> {
         dirs: &[Vector3<f64>; K],
     ) -> (Vector3<f64>, [Vector3<f64>; K]) {
         let (p, d) = self.mounted.tip_position_directions(&state.q, dirs);
-        let (s, c) = sin_cos(state.cart.psi);
-        // The same operations as `forward`, so the position agrees with it bit for bit.
-        let world = Vector3::new(
-            state.cart.x + c * p.x - s * p.y,
-            state.cart.y + s * p.x + c * p.y,
-            p.z,
-        );
-        (world, d.map(Self::heading_rotation(state)))
+        // One sin_cos of the heading for both; the position goes through `forward`'s own
+        // formula, so it agrees with it bit for bit.
+        let sc = sin_cos(state.cart.psi);
+        (
+            planar_to_world(state.cart, sc, p),
+            d.map(heading_rotation(sc)),
+        )
     }
 
     /// World tip position and rotation R(Θ), from the tip's x and y axes (z = x × y), in one
@@ -75,7 +68,7 @@ impl<const N: usize> MobileManipulator<N> {
         let (r, p) = self
             .mounted
             .pose_jacobian(&state.q, &mut joint_linear, &mut joint_angular);
-        let rot = Self::heading_rotation(state);
+        let rot = heading_rotation(sin_cos(state.cart.psi));
         for (l, a) in joint_linear
             .iter_mut()
             .zip(joint_angular.iter_mut())
