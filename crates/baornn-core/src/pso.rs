@@ -150,11 +150,11 @@ pub struct Pso<const N: usize, const S: usize> {
     velocity: [RobotState<N>; S],
     best_position: [RobotState<N>; S],
     best_value: [f64; S],
-    best_wheels: [BaseCommand; S],
+    best_commands: [BaseCommand; S],
     /// This iteration's objective and base command per particle: personal bests are updated
     /// only after every particle has moved, as in MATLAB's synchronous swarm.
     value: [f64; S],
-    wheels: [BaseCommand; S],
+    commands: [BaseCommand; S],
     /// Neighbourhood best per particle, drawn before anyone moves.
     social: [usize; S],
     /// Scratch permutation for drawing neighbourhoods without replacement.
@@ -236,9 +236,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             velocity: [state; S],
             best_position: [state; S],
             best_value: [0.0; S],
-            best_wheels: [ZERO; S],
+            best_commands: [ZERO; S],
             value: [0.0; S],
-            wheels: [ZERO; S],
+            commands: [ZERO; S],
             social: [0; S],
             order: [0; S],
             clock: None,
@@ -270,8 +270,8 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         }
         self.best_value.fill(f64::INFINITY);
         self.value.fill(f64::INFINITY);
-        self.best_wheels.fill(BaseCommand::None);
-        self.wheels.fill(BaseCommand::None);
+        self.best_commands.fill(BaseCommand::None);
+        self.commands.fill(BaseCommand::None);
         self.social.fill(0);
         for (i, o) in self.order.iter_mut().enumerate() {
             *o = i;
@@ -384,14 +384,14 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 let range = hi.get(i) - lo.get(i);
                 v.set(i, range * (2.0 * rng.random::<f64>() - 1.0));
             }
-            let wheels = set.project(&mut x);
+            let command = set.project(&mut x);
             self.position[p] = x;
             self.velocity[p] = v;
             self.best_position[p] = x;
-            self.best_wheels[p] = wheels;
+            self.best_commands[p] = command;
         }
         // Particle 0 is the current state, reached with the base at rest.
-        self.best_wheels[0] = problem.robot().base().rest();
+        self.best_commands[0] = problem.robot().base().rest();
         self.evaluate::<BATCH, O>(problem, target, current, n);
         self.reject_inadmissible(&set, n);
         evaluations += n as u32;
@@ -505,7 +505,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 {
                     update(xq, vq, *oq, *sq, *lq, *hq);
                 }
-                self.wheels[p] = set.project(&mut x);
+                self.commands[p] = set.project(&mut x);
                 self.position[p] = x;
                 self.velocity[p] = v;
             }
@@ -516,7 +516,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                 if self.value[p] < self.best_value[p] {
                     self.best_value[p] = self.value[p];
                     self.best_position[p] = self.position[p];
-                    self.best_wheels[p] = self.wheels[p];
+                    self.best_commands[p] = self.commands[p];
                 }
             }
             iterations += 1;
@@ -565,7 +565,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             g_best,
             evaluations,
             iterations,
-            self.best_wheels[i_best],
+            self.best_commands[i_best],
             cut,
         ))
     }
