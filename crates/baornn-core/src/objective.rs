@@ -102,23 +102,58 @@ pub fn rotation_angle(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
     half_angle(0.5 * sin_vec.norm(), 0.5 * (cos2 - 1.0))
 }
 
-/// The angle of R_aᵀ·R where R's first two columns are `x` and `y` (its third is x × y), as
-/// [`rotation_angle`] computes it for the whole R, with fewer products: the columns of
-/// M = R_aᵀ·R are c₀ = R_aᵀx, c₁ = R_aᵀy and c₀ × c₁, of which the trace and the skew part
-/// need only three entries of the third.
+/// The parts of the angle of R_aᵀ·R where R's first two columns are `x` and `y` (its third
+/// is x × y): the skew vector 2 sin θ · axis and the trace 1 + 2 cos θ. With fewer products
+/// than the whole R_aᵀ·R: its columns are c₀ = R_aᵀx, c₁ = R_aᵀy and c₀ × c₁, of which the
+/// trace and the skew part need only three entries of the third.
 #[inline]
-fn rotation_angle_xy(a: &Rotation3<f64>, x: &Vector3<f64>, y: &Vector3<f64>) -> f64 {
+fn angle_parts_xy(a: &Rotation3<f64>, x: &Vector3<f64>, y: &Vector3<f64>) -> (Vector3<f64>, f64) {
     let at = a.matrix().transpose();
     let (c0, c1) = (at * x, at * y);
     // (c₀ × c₁) entries 0, 1 and 2: M₀₂, M₁₂, M₂₂.
     let m02 = c0.y * c1.z - c0.z * c1.y;
     let m12 = c0.z * c1.x - c0.x * c1.z;
     let m22 = c0.x * c1.y - c0.y * c1.x;
-    let cos2 = c0.x + c1.y + m22; // trace(M) = 1 + 2 cos θ
-                                  // The skew part (M₂₁ − M₁₂, M₀₂ − M₂₀, M₁₀ − M₀₁) = 2 sin θ · axis.
-    let sin_vec = Vector3::new(c1.z - m12, m02 - c0.z, c0.y - c1.x);
-    half_angle(0.5 * sin_vec.norm(), 0.5 * (cos2 - 1.0))
+    // The skew part (M₂₁ − M₁₂, M₀₂ − M₂₀, M₁₀ − M₀₁) and trace(M).
+    (
+        Vector3::new(c1.z - m12, m02 - c0.z, c0.y - c1.x),
+        c0.x + c1.y + m22,
+    )
 }
+
+/// The angle of R_aᵀ·R where R's first two columns are `x` and `y`, as [`rotation_angle`]
+/// computes it for the whole R.
+#[cfg(test)]
+fn rotation_angle_xy(a: &Rotation3<f64>, x: &Vector3<f64>, y: &Vector3<f64>) -> f64 {
+    let (sin_vec, trace) = angle_parts_xy(a, x, y);
+    half_angle(0.5 * sin_vec.norm(), 0.5 * (trace - 1.0))
+}
+
+/// θ² for the angle θ of R_aᵀ·R (R's first two columns `x` and `y`) without a square root
+/// or a division where θ is small (the pose objective's settled regime): from
+/// σ = sin²θ = ¼‖skew‖², by the series θ² = asin²(sin θ) = σ + σ²/3 + 8σ³/45 + 4σ⁴/35 +
+/// 128σ⁵/1575 (+ 128σ⁶/2079 + …), for cos θ > 0 and σ < 2⁻¹² (θ < 0.0156 rad), where the
+/// first omitted term is below 5e-20 of θ². Within a few ulps of the squared angle and as
+/// accurate near 0 (unit test `the_squared_angle_equals_the_angle_squared`); the angle's
+/// half-angle tangent, squared, elsewhere.
+#[inline]
+fn rotation_angle_squared_xy(a: &Rotation3<f64>, x: &Vector3<f64>, y: &Vector3<f64>) -> f64 {
+    let (sin_vec, trace) = angle_parts_xy(a, x, y);
+    let sigma = 0.25 * sin_vec.norm_squared();
+    if trace > 1.0 && sigma < SQUARED_SERIES_BELOW {
+        sigma
+            * (1.0
+                + sigma
+                    * (1.0 / 3.0
+                        + sigma * (8.0 / 45.0 + sigma * (4.0 / 35.0 + sigma * (128.0 / 1575.0)))))
+    } else {
+        let angle = half_angle(0.5 * sin_vec.norm(), 0.5 * (trace - 1.0));
+        angle * angle
+    }
+}
+
+/// sin²θ below which [`rotation_angle_squared_xy`] sums its series: 2⁻¹².
+const SQUARED_SERIES_BELOW: f64 = 1.0 / 4096.0;
 
 /// θ ∈ [0, π] from sin θ ≥ 0 and cos θ as 2·atan(sin θ / (1 + cos θ)), the half-angle
 /// tangent: as accurate as atan2 and cheaper; atan2 itself where 1 + cos θ vanishes.
@@ -546,7 +581,8 @@ impl<const N: usize> TaskObjective<N> {
         sum
     }
 
-    /// e_r of the tip whose tool axis (world) or rotation is given.
+    /// The tip position and e_r², the squared rotation error of the tip (the angle between
+    /// the tool axes, or the angle of R_targetᵀR): g needs only the square.
     #[inline]
     fn orientation_term(
         &self,
@@ -562,12 +598,16 @@ impl<const N: usize> TaskObjective<N> {
         match self.task {
             Task::Axis => {
                 let (p, [a]) = robot.forward_directions(s, &[self.tool_axis]);
-                (p, axis_angle_between(&a, &(goal * self.tool_axis)))
+                let angle = axis_angle_between(&a, &(goal * self.tool_axis));
+                (p, angle * angle)
             }
             _ => {
                 let (p, r) = robot.forward_rotation(s);
                 let (x, y) = (r.matrix().column(0), r.matrix().column(1));
-                (p, rotation_angle_xy(goal, &x.into_owned(), &y.into_owned()))
+                (
+                    p,
+                    rotation_angle_squared_xy(goal, &x.into_owned(), &y.into_owned()),
+                )
             }
         }
     }
@@ -591,9 +631,9 @@ impl<const N: usize> Objective<N> for TaskObjective<N> {
                 libm::sqrt(e.norm_squared() + extra)
             };
         }
-        let (p, angle) = self.orientation_term(robot, target, state);
-        let wr = self.rotation_weight * angle;
-        libm::sqrt((target.position - p).norm_squared() + wr * wr + extra)
+        let (p, angle_squared) = self.orientation_term(robot, target, state);
+        let w = self.rotation_weight;
+        libm::sqrt((target.position - p).norm_squared() + w * w * angle_squared + extra)
     }
 
     #[inline]
@@ -779,6 +819,48 @@ mod tests {
                 "{angle}: {two}"
             );
         }
+    }
+
+    #[test]
+    fn the_squared_angle_equals_the_angle_squared() {
+        // Log-spaced angles through the series' range, across its edge (θ ≈ 0.0156) and
+        // beyond, up to a half turn, about several axes.
+        let a = Rotation3::from_euler_angles(-0.7, 0.3, 2.1);
+        let mut series_used = 0;
+        let mut angle = 1e-12f64;
+        while angle < 3.14 {
+            for axis in [
+                Vector3::new(0.3, -0.5, 0.8),
+                Vector3::new(1.0, 0.0, 0.0),
+                Vector3::new(-0.2, 0.9, 0.1),
+            ] {
+                let axis = nalgebra::Unit::new_normalize(axis);
+                let b = a * Rotation3::from_axis_angle(&axis, angle);
+                let (x, y) = (
+                    b.matrix().column(0).into_owned(),
+                    b.matrix().column(1).into_owned(),
+                );
+                let squared = rotation_angle_squared_xy(&a, &x, &y);
+                let reference = rotation_angle_xy(&a, &x, &y);
+                let tolerance = 4.0 * f64::EPSILON * reference * reference;
+                assert!(
+                    (squared - reference * reference).abs() <= tolerance,
+                    "{angle:e}: {squared:e} against {:e}",
+                    reference * reference
+                );
+                // And the angle itself, as accurate as the unsquared path.
+                assert!((libm::sqrt(squared) - angle).abs() <= 1e-15 + 1e-14 * angle);
+                if angle < 0.0156 {
+                    series_used += 1;
+                }
+            }
+            angle *= 1.01;
+        }
+        assert!(series_used > 1000, "the series was hardly exercised");
+        let b = a * Rotation3::from_axis_angle(&Vector3::z_axis(), 3.14159);
+        let (x, y) = (b.matrix().column(0), b.matrix().column(1));
+        let near_half_turn = rotation_angle_squared_xy(&a, &x.into_owned(), &y.into_owned());
+        assert!((libm::sqrt(near_half_turn) - 3.14159).abs() < 1e-12);
     }
 
     #[test]

@@ -98,3 +98,29 @@ fn forward_pair_equals_two_forward_calls() {
         assert_eq!(pb, robot.forward(&b));
     }
 }
+
+/// `forward_rotation` starts from the tip rotation's columns instead of multiplying it by the
+/// unit x and y: the same IEEE operations on every non-zero term, so the same values (`==`,
+/// which only a zero's sign could tell apart) as `forward_directions` of x and y, and its
+/// position is `forward`'s, on every base kind.
+#[test]
+fn forward_rotation_equals_forward_directions_of_x_and_y() {
+    for robot in robots() {
+        for k in 0..500 {
+            let mut s = robot.home();
+            for j in 0..7 {
+                s.q[j] = ((k * 7 + j) as f64 * 0.37).sin() * 2.9;
+            }
+            s.cart.x = (k as f64 * 0.13).cos();
+            s.cart.y = (k as f64 * 0.29).sin();
+            s.cart.psi = k as f64 * 0.07 - 10.0;
+            let (p, r) = robot.forward_rotation(&s);
+            let (pd, [x, y]) = robot.forward_directions(&s, &[Vector3::x(), Vector3::y()]);
+            assert_eq!(p, robot.forward(&s));
+            assert_eq!(p, pd);
+            assert_eq!(r.matrix().column(0), x);
+            assert_eq!(r.matrix().column(1), y);
+            assert_eq!(r.matrix().column(2), x.cross(&y));
+        }
+    }
+}

@@ -17,9 +17,31 @@ impl<const N: usize> SerialChain<N> {
         q: &[f64; N],
         dirs: &[Vector3<f64>; K],
     ) -> (Vector3<f64>, [Vector3<f64>; K]) {
+        self.position_and_tip_frame_directions(q, dirs.map(|u| self.tip_z.rotation * u))
+    }
+
+    /// Tip position f(θ) and the tip frame's x and y axes in the chain's base frame: the
+    /// value of [`tip_position_directions`](Self::tip_position_directions) for the unit x and
+    /// y (equal up to the sign of an exact zero), starting from the tip rotation's columns
+    /// instead of multiplying them by unit vectors (a pose objective's hot path).
+    #[inline]
+    pub fn tip_position_xy_axes(&self, q: &[f64; N]) -> (Vector3<f64>, [Vector3<f64>; 2]) {
+        let r = &self.tip_z.rotation;
+        self.position_and_tip_frame_directions(
+            q,
+            [r.column(0).into_owned(), r.column(1).into_owned()],
+        )
+    }
+
+    /// The backward pass of both: `d` holds directions already in the z-form tip frame.
+    #[inline(always)]
+    fn position_and_tip_frame_directions<const K: usize>(
+        &self,
+        q: &[f64; N],
+        mut d: [Vector3<f64>; K],
+    ) -> (Vector3<f64>, [Vector3<f64>; K]) {
         let (sin, cos) = sin_cos_prefix(q, self.dof);
         let mut v = self.tip_z.translation;
-        let mut d = dirs.map(|u| self.tip_z.rotation * u);
         for i in (0..self.dof).rev() {
             let link = &self.links[i];
             if self.prismatic[i] {

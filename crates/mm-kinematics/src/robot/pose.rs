@@ -49,13 +49,16 @@ impl<const N: usize> MobileManipulator<N> {
     }
 
     /// World tip position and rotation R(Θ), from the tip's x and y axes (z = x × y), in one
-    /// pass: cheaper than [`forward_pose`](Self::forward_pose).
+    /// pass: cheaper than [`forward_pose`](Self::forward_pose). The position is
+    /// [`forward`](Self::forward)'s, bit for bit.
     #[inline]
     pub fn forward_rotation(&self, state: &RobotState<N>) -> (Vector3<f64>, Rotation3<f64>) {
-        let (p, [x, y]) = self.forward_directions(state, &[Vector3::x(), Vector3::y()]);
+        let (p, d) = self.mounted.tip_position_xy_axes(&state.q);
+        let sc = sin_cos(state.cart.psi);
+        let [x, y] = d.map(heading_rotation(sc));
         let z = x.cross(&y);
         (
-            p,
+            planar_to_world(state.cart, sc, p),
             Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
         )
     }
