@@ -28,18 +28,25 @@ fn robots() -> Vec<MobileManipulator<7>> {
     out
 }
 
+/// The `k`-th of a deterministic spread of states: joints `amplitude·sin(step·(7k + j))`,
+/// the base anywhere on the unit square, headings over many turns.
+fn state_at(robot: &MobileManipulator<7>, k: usize, step: f64, amplitude: f64) -> RobotState<7> {
+    let mut s = robot.home();
+    for j in 0..7 {
+        s.q[j] = ((k * 7 + j) as f64 * step).sin() * amplitude;
+    }
+    s.cart.x = (k as f64 * 0.3).cos();
+    s.cart.y = (k as f64 * 0.2).sin();
+    s.cart.psi = k as f64 * 0.37 - 10.0;
+    s
+}
+
 #[test]
 fn jacobian_matches_finite_differences_for_every_base() {
     for robot in robots() {
         let nb = robot.base().columns();
         for k in 0..50 {
-            let mut s = robot.home();
-            for j in 0..7 {
-                s.q[j] = ((k * 7 + j) as f64 * 0.731).sin() * 1.5;
-            }
-            s.cart.x = (k as f64 * 0.3).cos();
-            s.cart.y = (k as f64 * 0.2).sin();
-            s.cart.psi = k as f64 * 0.37;
+            let s = state_at(&robot, k, 0.731, 1.5);
             let mut jq = [Vector3::zeros(); 7];
             let mut jb = [Vector3::zeros(); 3];
             let (p, b) = robot.jacobian(&s, &mut jq, &mut jb);
@@ -107,13 +114,7 @@ fn forward_pair_equals_two_forward_calls() {
 fn forward_rotation_equals_forward_directions_of_x_and_y() {
     for robot in robots() {
         for k in 0..500 {
-            let mut s = robot.home();
-            for j in 0..7 {
-                s.q[j] = ((k * 7 + j) as f64 * 0.37).sin() * 2.9;
-            }
-            s.cart.x = (k as f64 * 0.13).cos();
-            s.cart.y = (k as f64 * 0.29).sin();
-            s.cart.psi = k as f64 * 0.07 - 10.0;
+            let s = state_at(&robot, k, 0.37, 2.9);
             let (p, r) = robot.forward_rotation(&s);
             let (pd, [x, y]) = robot.forward_directions(&s, &[Vector3::x(), Vector3::y()]);
             assert_eq!(p, robot.forward(&s));
