@@ -17,11 +17,11 @@ mod robot;
 mod solver;
 mod trajectory;
 
-pub use base::{PyFixedBase, PyMecanumWheels, PyOmniBase};
+pub use base::{PyDiffDriveCart, PyFixedBase, PyMecanumWheels, PyOmniBase};
 pub use controller::{track, PyController, PyRun, PyStepResult};
 pub use many::track_many;
 pub use obstacles::{clearance, iiwa14_collision_shapes, PyBox, PyCapsule, PyHalfSpace, PySphere};
-pub use robot::{iiwa14, PyDiffDriveCart, PyMobileManipulator, CAPACITY, STATE_TOLERANCE};
+pub use robot::{iiwa14, PyMobileManipulator, CAPACITY, STATE_TOLERANCE};
 pub use solver::{SOLVERS, SWARM_CAPACITY};
 pub use trajectory::{paper_trajectories, PyTrajectory};
 

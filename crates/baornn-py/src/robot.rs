@@ -1,11 +1,11 @@
-//! `DiffDriveCart` and `MobileManipulator`: the kinematic model, wrapping
-//! `mm_kinematics::MobileManipulator<16>`.
+//! `MobileManipulator`: the kinematic model, wrapping `mm_kinematics::MobileManipulator<16>`
+//! (its bases are in `base.rs`).
 
 use std::path::PathBuf;
 
 use mm_kinematics::{
-    Base, BaseKind, BaseOptions, CartMount, CartPose, CartVelocity, DiffDriveCart,
-    MobileManipulator, RigidTransform, RobotState, SerialChain, UrdfRobot, WheelSpeeds,
+    Base, BaseKind, BaseOptions, DiffDriveCart, MobileManipulator, RigidTransform, RobotState,
+    SerialChain, UrdfRobot,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
 use crate::args::{array1, array2, finite, read_vector, type_error, value_error};
-use crate::base::{base_object, read_base, read_transform};
+use crate::base::{base_object, read_base, read_transform, PyDiffDriveCart};
 use crate::batch::{forward_many, forward_pose_many, read_states, States};
 use crate::collision::{
     model_error, read_gap, read_replacements, replacements_object, shape_object, RobotCollision,
@@ -29,229 +29,6 @@ pub(crate) const STATE_CAPACITY: usize = CAPACITY + 3;
 /// How far (rad or m) a measured joint may be past a limit and still be accepted, clamped onto
 /// it (encoder noise); a joint further out is an error.
 pub const STATE_TOLERANCE: f64 = 1e-6;
-
-/// A differential-drive cart (eq. 7 of the paper).
-///
-/// `r` wheel radius (m), `R` half the wheel separation (m), `L` height of the arm mount
-/// above the ground (m), `d` offset of the tracked reference point ahead of the wheel axle
-/// (m), `phi_max` wheel-speed limit (rad/s), `mount` the arm base offset from the reference
-/// point at height L in the cart frame (m) and `mount_yaw` its yaw (rad).
-#[pyclass(name = "DiffDriveCart", module = "baornn", frozen)]
-#[derive(Clone, Copy, PartialEq)]
-pub struct PyDiffDriveCart {
-    pub(crate) inner: DiffDriveCart,
-}
-
-#[allow(non_snake_case)]
-#[pymethods]
-impl PyDiffDriveCart {
-    #[new]
-    #[pyo3(signature = (r=0.1, R=0.25, L=0.4, d=0.0, phi_max=10.0, mount=(0.0, 0.0, 0.0), mount_yaw=0.0))]
-    fn new(
-        r: f64,
-        R: f64,
-        L: f64,
-        d: f64,
-        phi_max: f64,
-        mount: (f64, f64, f64),
-        mount_yaw: f64,
-    ) -> PyResult<Self> {
-        // Checked here, with the Python names, before the model's own check (same rules).
-        for (name, value, positive) in [
-            ("r", r, true),
-            ("R", R, true),
-            ("L", L, false),
-            ("d", d, false),
-            ("phi_max", phi_max, true),
-            ("mount_yaw", mount_yaw, false),
-        ] {
-            finite(name, value)?;
-            if positive && value <= 0.0 {
-                return Err(value_error(name, format!("must be > 0, got {value}")));
-            }
-        }
-        for v in [mount.0, mount.1, mount.2] {
-            finite("mount", v)?;
-        }
-        let cart = DiffDriveCart::new(r, R, L, d, phi_max)
-            .and_then(|c| {
-                c.with_mount(CartMount {
-                    xyz: [mount.0, mount.1, mount.2],
-                    yaw: mount_yaw,
-                })
-            })
-            .map_err(|e| value_error("cart", e))?;
-        Ok(Self { inner: cart })
-    }
-
-    /// Wheel radius r, m.
-    #[getter]
-    fn r(&self) -> f64 {
-        self.inner.wheel_radius
-    }
-
-    /// Half the wheel separation R, m.
-    #[getter]
-    fn R(&self) -> f64 {
-        self.inner.half_track
-    }
-
-    /// Height L of the arm mount above the ground, m.
-    #[getter]
-    fn L(&self) -> f64 {
-        self.inner.mount_height
-    }
-
-    /// Offset d of the reference point ahead of the wheel axle, m.
-    #[getter]
-    fn d(&self) -> f64 {
-        self.inner.offset
-    }
-
-    /// Wheel-speed limit phi_max, rad/s.
-    #[getter]
-    fn phi_max(&self) -> f64 {
-        self.inner.max_wheel_speed
-    }
-
-    /// Arm base offset from the reference point (at height L), cart frame, m.
-    #[getter]
-    fn mount(&self) -> (f64, f64, f64) {
-        let [x, y, z] = self.inner.mount.xyz;
-        (x, y, z)
-    }
-
-    /// Arm base yaw relative to the cart heading, rad.
-    #[getter]
-    fn mount_yaw(&self) -> f64 {
-        self.inner.mount.yaw
-    }
-
-    /// Top forward speed r·phi_max, m/s.
-    #[getter]
-    fn max_speed(&self) -> f64 {
-        self.inner.max_speed()
-    }
-
-    /// Wheel speeds (left, right) in rad/s that carry the cart pose `start` = (x, y, psi) to
-    /// `end` in `dt` seconds along the arc the wheels can drive.
-    fn wheel_speeds_between(
-        &self,
-        start: &Bound<'_, PyAny>,
-        end: &Bound<'_, PyAny>,
-        dt: f64,
-    ) -> PyResult<(f64, f64)> {
-        let from = read_pose(start, "start")?;
-        let to = read_pose(end, "end")?;
-        let dt = crate::args::positive("dt", dt)?;
-        let w = self.inner.wheel_speeds_between(from, to, dt);
-        Ok((w.left, w.right))
-    }
-
-    /// Side-slip of the step from pose `start` to `end`, m: zero exactly when the step is an
-    /// arc the wheels can drive (the discrete nonholonomic constraint, eq. 8).
-    fn step_residual(&self, start: &Bound<'_, PyAny>, end: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let from = read_pose(start, "start")?;
-        let to = read_pose(end, "end")?;
-        Ok(self.inner.step_residual(from, to))
-    }
-
-    /// h = ẋ sin ψ − ẏ cos ψ + d ψ̇ (eq. 8) for the pose velocity (ẋ, ẏ, ψ̇) at heading `psi`.
-    fn nonholonomic_residual(&self, psi: f64, velocity: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let psi = finite("psi", psi)?;
-        let mut v = [0.0; 3];
-        read_vector(velocity, "velocity", &mut v)?;
-        Ok(self.inner.nonholonomic_residual(
-            psi,
-            CartVelocity {
-                x: v[0],
-                y: v[1],
-                psi: v[2],
-            },
-        ))
-    }
-
-    /// Velocity (ẋ, ẏ, ψ̇) of the reference point at heading `psi` for wheel speeds
-    /// (left, right) in rad/s (eq. 7).
-    fn velocity(&self, psi: f64, wheels: (f64, f64)) -> PyResult<(f64, f64, f64)> {
-        let psi = finite("psi", psi)?;
-        let left = finite("wheels", wheels.0)?;
-        let right = finite("wheels", wheels.1)?;
-        let v = self.inner.velocity(psi, WheelSpeeds { left, right });
-        Ok((v.x, v.y, v.psi))
-    }
-
-    /// Pose after `dt` seconds from `pose` = (x, y, psi) with wheel speeds (left, right)
-    /// held constant (exact arc).
-    fn integrate(
-        &self,
-        pose: &Bound<'_, PyAny>,
-        wheels: (f64, f64),
-        dt: f64,
-    ) -> PyResult<(f64, f64, f64)> {
-        let p = read_pose(pose, "pose")?;
-        let left = finite("wheels", wheels.0)?;
-        let right = finite("wheels", wheels.1)?;
-        let dt = finite("dt", dt)?;
-        let q = self.inner.integrate(p, WheelSpeeds { left, right }, dt);
-        Ok((q.x, q.y, q.psi))
-    }
-
-    fn __repr__(&self) -> String {
-        let c = &self.inner;
-        format!(
-            "DiffDriveCart(r={}, R={}, L={}, d={}, phi_max={}, mount={:?}, mount_yaw={})",
-            c.wheel_radius,
-            c.half_track,
-            c.mount_height,
-            c.offset,
-            c.max_wheel_speed,
-            (c.mount.xyz[0], c.mount.xyz[1], c.mount.xyz[2]),
-            c.mount.yaw
-        )
-    }
-
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .cast::<PyDiffDriveCart>()
-            .map(|o| o.get().inner == self.inner)
-            .unwrap_or(false)
-    }
-
-    /// Pickling: the constructor and its arguments (the constructor stores them as given, so
-    /// the copy is equal).
-    #[allow(clippy::type_complexity)]
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> (
-        Bound<'py, pyo3::types::PyType>,
-        (f64, f64, f64, f64, f64, (f64, f64, f64), f64),
-    ) {
-        let c = slf.get();
-        (
-            slf.get_type(),
-            (
-                c.r(),
-                c.R(),
-                c.L(),
-                c.d(),
-                c.phi_max(),
-                c.mount(),
-                c.mount_yaw(),
-            ),
-        )
-    }
-}
-
-fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<CartPose> {
-    let mut v = [0.0; 3];
-    read_vector(obj, name, &mut v)?;
-    Ok(CartPose {
-        x: v[0],
-        y: v[1],
-        psi: v[2],
-    })
-}
 
 /// A serial arm on a base (a `DiffDriveCart`, a `FixedBase` or an `OmniBase`). The state is
 /// Θ = [x, y, psi, q1..qm] for every base: the planar pose of the base's reference point
