@@ -29,14 +29,13 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import os
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
 from baornn import sweeps
+from baornn._cli import add_sweep_arguments, checked_sweep_size
 
 TRAJECTORIES = ("circle", "rectangle", "rhodonea")
 SOLVERS = ("baornn", "pso", "dls")
@@ -223,34 +222,12 @@ def main(argv=None):
         description="Track the paper's three paths with BAORNN, PSO and DLS; write Table 1 "
         "(Markdown, JSON, CSV) and the figures (PNG).",
     )
-    parser.add_argument("--out", type=Path, default=Path("out"),
-                        help="output folder (default: ./out)")
-    parser.add_argument("--seeds", type=int, default=None,
-                        help=f"BAORNN seeds per path (default {DEFAULTS['seeds']}, "
-                        f"--quick {QUICK['seeds']})")
-    parser.add_argument("--pso-seeds", type=int, default=None,
-                        help=f"PSO seeds per path (default {DEFAULTS['pso_seeds']}, "
-                        f"--quick {QUICK['pso_seeds']})")
-    parser.add_argument("--duration", type=float, default=None,
-                        help=f"seconds per run (default {DEFAULTS['duration']:g}, "
-                        f"--quick {QUICK['duration']:g})")
-    parser.add_argument("--quick", action="store_true",
-                        help="short runs and few seeds, for a smoke test")
-    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                        help="runs in parallel (default: min(2, cores))")
+    add_sweep_arguments(parser, "out", DEFAULTS, QUICK,
+                        "short runs and few seeds, for a smoke test")
     parser.add_argument("--no-figures", action="store_true", help="write the tables only")
     sweeps.add_executor_argument(parser)
     args = parser.parse_args(argv)
-    base = QUICK if args.quick else DEFAULTS
-    seeds = base["seeds"] if args.seeds is None else args.seeds
-    pso_seeds = base["pso_seeds"] if args.pso_seeds is None else args.pso_seeds
-    duration = base["duration"] if args.duration is None else args.duration
-    if seeds < 1 or pso_seeds < 1:
-        parser.error("--seeds and --pso-seeds must be at least 1")
-    if not (duration > SETTLE) or not np.isfinite(duration):
-        parser.error(f"--duration must be a number of seconds above the {SETTLE:g} s settling window")
-    if args.jobs < 1:
-        parser.error("--jobs must be at least 1")
+    seeds, pso_seeds, duration = checked_sweep_size(parser, args, DEFAULTS, QUICK, SETTLE)
     try:
         sweeps.parse(args.executor)
     except ValueError as e:

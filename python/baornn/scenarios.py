@@ -29,16 +29,15 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import os
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 import baornn
+from baornn._cli import add_sweep_arguments, checked_sweep_size
 
 MARGIN = 0.05
 TS = 0.01
@@ -259,38 +258,17 @@ def main(argv=None):
         prog="python -m baornn obstacles",
         description="Track the pillar, floor and table scenarios with BAORNN, PSO and DLS, "
         "with and without the obstacle; write obstacles.md/.csv/.json and figures (PNG).")
-    parser.add_argument("--out", type=Path, default=Path("out-obstacles"),
-                        help="output folder (default: ./out-obstacles)")
+    add_sweep_arguments(parser, "out-obstacles", DEFAULTS, QUICK,
+                        "short runs, few seeds and the small PSO, for a smoke test",
+                        per="scenario")
     parser.add_argument("--scenario", action="append", choices=list(scenarios()),
                         help="run only this scenario (repeatable; default: all)")
-    parser.add_argument("--seeds", type=int, default=None,
-                        help=f"BAORNN seeds (default {DEFAULTS['seeds']}, --quick "
-                        f"{QUICK['seeds']})")
-    parser.add_argument("--pso-seeds", type=int, default=None,
-                        help=f"PSO seeds (default {DEFAULTS['pso_seeds']})")
-    parser.add_argument("--duration", type=float, default=None,
-                        help=f"seconds per run (default {DEFAULTS['duration']:g}, --quick "
-                        f"{QUICK['duration']:g})")
     parser.add_argument("--small-pso", action="store_true",
                         help="PSO with 8 particles and 4 iterations instead of MATLAB's defaults")
-    parser.add_argument("--quick", action="store_true",
-                        help="short runs, few seeds and the small PSO, for a smoke test")
-    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                        help="runs in parallel (default: min(2, cores))")
     parser.add_argument("--no-figures", action="store_true", help="write the tables only")
     args = parser.parse_args(argv)
-    base = QUICK if args.quick else DEFAULTS
-    seeds = base["seeds"] if args.seeds is None else args.seeds
-    pso_seeds = base["pso_seeds"] if args.pso_seeds is None else args.pso_seeds
-    duration = base["duration"] if args.duration is None else args.duration
+    seeds, pso_seeds, duration = checked_sweep_size(parser, args, DEFAULTS, QUICK, SETTLE)
     small_pso = args.small_pso or args.quick
-    if seeds < 1 or pso_seeds < 1:
-        parser.error("--seeds and --pso-seeds must be at least 1")
-    if not (np.isfinite(duration) and duration > SETTLE):
-        parser.error(f"--duration must be a number of seconds above the {SETTLE:g} s "
-                     "settling window")
-    if args.jobs < 1:
-        parser.error("--jobs must be at least 1")
     names = list(dict.fromkeys(args.scenario or scenarios()))
     config = {
         "scenarios": names, "seeds": seeds, "pso_seeds": pso_seeds, "dls_seeds": 1,

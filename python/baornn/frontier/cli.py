@@ -7,10 +7,10 @@ import os
 import platform
 import sys
 import time
-from pathlib import Path
 
 import baornn
 from baornn import sweeps
+from baornn._cli import add_sweep_arguments, sweep_size
 
 from .planning import (
     DEFAULTS,
@@ -43,20 +43,8 @@ def main(argv=None):
         "and .png.",
     )
     d, q = DEFAULTS, QUICK
-    parser.add_argument("--out", type=Path, default=Path("out"),
-                        help="output folder (default: ./out)")
-    parser.add_argument("--quick", action="store_true",
-                        help=f"fewer budgets, {q['seeds']} seed, {q['duration']:g} s runs: "
-                        "a smoke test")
-    parser.add_argument("--seeds", type=int, default=None,
-                        help=f"BAORNN seeds per path (default {d['seeds']}, --quick "
-                        f"{q['seeds']}); DLS runs once, it is deterministic")
-    parser.add_argument("--pso-seeds", type=int, default=None,
-                        help=f"PSO seeds per path (default {d['pso_seeds']}, --quick "
-                        f"{q['pso_seeds']})")
-    parser.add_argument("--duration", type=float, default=None,
-                        help=f"seconds per run (default {d['duration']:g}, --quick "
-                        f"{q['duration']:g})")
+    add_sweep_arguments(parser, "out", d, q,
+                        f"fewer budgets, {q['seeds']} seed, {q['duration']:g} s runs: a smoke test")
     parser.add_argument("--preset", default=None,
                         help="constraint set(s): paper, default or paper,default "
                         "(default: paper)")
@@ -71,8 +59,6 @@ def main(argv=None):
     parser.add_argument("--dls", default=None,
                         help="DLS iterations per tick, comma-separated, or none "
                         f"(default {','.join(map(str, d['dls']))})")
-    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                        help="runs at a time (default: min(2, cores))")
     parser.add_argument("--no-figure", action="store_true", help="skip frontier.png")
     sweeps.add_executor_argument(parser)
     args = parser.parse_args(argv)
@@ -98,9 +84,7 @@ def main(argv=None):
         )
         ts_values = pick(args.ts, "ts", float, "--ts")
         presets = pick(args.preset, "presets", str, "--preset")
-        seeds = base["seeds"] if args.seeds is None else args.seeds
-        pso_seeds = base["pso_seeds"] if args.pso_seeds is None else args.pso_seeds
-        duration = base["duration"] if args.duration is None else args.duration
+        seeds, pso_seeds, duration = sweep_size(args, DEFAULTS, QUICK)
         _check_settings(ts_values, presets, seeds, pso_seeds, duration, args.jobs)
         sweeps.parse(args.executor)
     except (ValueError, TypeError) as e:
