@@ -36,13 +36,25 @@
 //! (`best_of_draw_rank`): the same distribution, one draw a particle instead of N − 1 (the
 //! draws were 60% of a tick).
 //!
+//! Random stream (since the commit after a5020ab; it changed every PSO result, same seed or
+//! not): the uniforms come from eight xoshiro256+ generators stepped side by side in vector
+//! registers (the `stream` submodule: lane 0 seeded from the `u64` seed by SplitMix64, lane
+//! l + 1 lane l jumped 2^128 steps ahead, uniforms from the top 52 bits), in blocks of eight
+//! whose lane l always fills slot l, so the numbers are the same on SSE2, AVX2 and AVX-512
+//! machines. Before, one serial `Xoshiro256PlusPlus` drew them one at a time, a dependency
+//! chain of about 16 instructions a draw and most of the tick's own loop. The order a tick
+//! draws in: the initial swarm entry by entry of Θ (particle p's position uniform from slot
+//! p of that entry's fill, then its velocity uniform likewise; particle 0's position draw is
+//! unused, it is the warm start); then each iteration, if the neighbourhoods are smaller
+//! than the swarm, one fill of a uniform per particle for the neighbourhood draw, and the
+//! moves' (u1, u2) entry by entry, a fill of u1 for the swarm then one of u2 (see
+//! `Moves::run`). A fill's last, partial block drops its unused lanes.
+//!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
 use core::time::Duration;
 
-use mm_kinematics::{BaseCommand, RobotState};
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
+use mm_kinematics::{BaseCommand, RobotState, Width};
 
 use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::error::CoreError;
@@ -51,6 +63,9 @@ use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::{Constraint, FeasibleSet};
 use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
+
+mod stream;
+use stream::{Kernel, Stream};
 
 /// Stall window of the stopping rule (MATLAB's default `MaxStallIterations`).
 const MAX_STALL_WINDOW: usize = 64;
@@ -162,7 +177,7 @@ impl PsoParams {
 pub struct Pso<const N: usize, const S: usize> {
     params: PsoParams,
     /// `None` only in [`Pso::unseeded`], which must be const.
-    rng: Option<Xoshiro256PlusPlus>,
+    rng: Option<Stream>,
     /// This iteration's particles one state each, as the objective takes them.
     position: [RobotState<N>; S],
     /// The swarm's positions, velocities and personal bests entry by entry (see [`Rows`]),
@@ -170,10 +185,11 @@ pub struct Pso<const N: usize, const S: usize> {
     x: Rows<N, S>,
     velocity: Rows<N, S>,
     best_position: Rows<N, S>,
-    /// This iteration's uniforms of the moves, (u1, u2) per entry and particle, drawn in
-    /// the stream's order before the arithmetic.
-    u1: Rows<N, S>,
-    u2: Rows<N, S>,
+    /// This iteration's uniforms of the neighbourhood draws, one per particle.
+    draws: [f64; S],
+    /// One entry's uniforms of the moves, u1 and u2 per particle (see `Moves::run`).
+    u1: [f64; S],
+    u2: [f64; S],
     /// One entry of every particle's neighbourhood best, gathered for the move of that entry.
     gathered: [f64; S],
     /// The tail products of [`best_of_draw_rank`] for this iteration's (m, k), as far as the
@@ -218,7 +234,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     /// Restarts the random stream from `seed` (as [`TrackingSolver::reseed`], callable
     /// without naming the objective type).
     pub fn reseed(&mut self, seed: u64) {
-        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        self.rng = Some(Stream::new(seed));
     }
 
     /// "pso" (as [`TrackingSolver::name`]).
@@ -270,8 +286,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             x: Rows::ZERO,
             velocity: Rows::ZERO,
             best_position: Rows::ZERO,
-            u1: Rows::ZERO,
-            u2: Rows::ZERO,
+            draws: [0.0; S],
+            u1: [0.0; S],
+            u2: [0.0; S],
             gathered: [0.0; S],
             tails: [0.0; S],
             best_value: [0.0; S],
@@ -301,17 +318,14 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             }
         }
         self.params = params;
-        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        self.rng = Some(Stream::new(seed));
         self.position.fill(RobotState::default());
-        for rows in [
-            &mut self.x,
-            &mut self.velocity,
-            &mut self.best_position,
-            &mut self.u1,
-            &mut self.u2,
-        ] {
+        for rows in [&mut self.x, &mut self.velocity, &mut self.best_position] {
             *rows = Rows::ZERO;
         }
+        self.draws.fill(0.0);
+        self.u1.fill(0.0);
+        self.u2.fill(0.0);
         self.gathered.fill(0.0);
         self.tails.fill(0.0);
         self.best_value.fill(f64::INFINITY);
@@ -363,12 +377,15 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     }
 
     /// One tick; the swarm is moved (and projected) as a whole, then evaluated in one batch.
+    /// The random stream and the moves run compiled for `width` (the baseline where the
+    /// processor lacks it); every width gives the same bits.
     fn tick_with<const BATCH: bool, O: Objective<N>>(
         &mut self,
         problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
         velocity: &Motion<N>,
         target: &Target,
+        width: Width,
     ) -> Result<TickOutcome<N>, CoreError> {
         if self.rng.is_none() {
             return Err(CoreError::Unseeded);
@@ -390,6 +407,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         };
         let max_iterations = self.params.max_iterations_for(dim);
         let set = problem.feasible_set_from(current, velocity);
+        let kernel = Kernel::new(width);
 
         // Initial box: one tick's reach around Θ_k (see the module docs).
         let (centre, reach) = set.base_box();
@@ -429,18 +447,24 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         let mut evaluations = 0u32;
         let mut g_best = f64::INFINITY;
         let mut i_best = 0usize;
+        // The initial swarm's uniforms, entry by entry: the positions' row, then the
+        // velocities' (particle p's from slot p; particle 0's position draw is unused).
+        for i in 0..dim {
+            rng.fill_at(width, &mut self.x.row_mut(i)[..n]);
+            rng.fill_at(width, &mut self.velocity.row_mut(i)[..n]);
+        }
         for p in 0..n {
             let mut x = *start;
             let mut v = RobotState::<N>::default();
             if p > 0 {
                 for i in 0..dim {
                     let (a, b) = (lo.get(i), hi.get(i));
-                    x.set(i, a + (b - a) * rng.random::<f64>());
+                    x.set(i, a + (b - a) * self.x.row(i)[p]);
                 }
             }
             for i in 0..dim {
                 let range = hi.get(i) - lo.get(i);
-                v.set(i, range * (2.0 * rng.random::<f64>() - 1.0));
+                v.set(i, range * (2.0 * self.velocity.row(i)[p] - 1.0));
             }
             let command = set.project(&mut x);
             self.position[p] = x;
@@ -523,11 +547,14 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             }
             let (k, m) = (neighbors - 1, n - 1);
             let mut filled = 0;
+            if neighbors < n {
+                rng.fill_at(width, &mut self.draws[..n]);
+            }
             for p in 0..n {
                 self.social[p] = if neighbors >= n {
                     i_best
                 } else {
-                    let u = rng.random::<f64>();
+                    let u = self.draws[p];
                     let r = best_of_draw_rank_cached(u, m, k, &mut self.tails, &mut filled);
                     let other = self.order[if r < self.rank[p] { r } else { r + 1 }];
                     if self.best_value[other] < self.best_value[p] {
@@ -537,25 +564,14 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                     }
                 };
             }
-            // The uniforms of the moves first, in the stream's order: particle by particle,
-            // (u1, u2) for each entry of Θ in turn. The arithmetic then runs entry by entry
-            // across the swarm (the same operations on the same numbers, so the same bits).
-            let joints = dim - 3;
-            for p in 0..n {
-                for i in 0..3 {
-                    self.u1.cart[i][p] = rng.random::<f64>();
-                    self.u2.cart[i][p] = rng.random::<f64>();
-                }
-                for j in 0..joints {
-                    self.u1.q[j][p] = rng.random::<f64>();
-                    self.u2.q[j][p] = rng.random::<f64>();
-                }
-            }
+            // The moves draw their uniforms as they go (see `Moves::run`).
             let moves = Moves {
                 x: &mut self.x,
                 velocity: &mut self.velocity,
                 best: &self.best_position,
-                u: (&self.u1, &self.u2),
+                stream: &mut rng,
+                u: (&mut self.u1, &mut self.u2),
+                kernel,
                 gathered: &mut self.gathered,
                 social: &self.social[..n],
                 bounds: (&lo, &hi),
@@ -731,12 +747,16 @@ fn fly(
     }
 }
 
-/// One iteration's moves, entry by entry across the swarm (see [`fly`]).
+/// One iteration's moves, entry by entry across the swarm (see [`fly`]), drawing their
+/// uniforms from the stream as they go.
 struct Moves<'a, const N: usize, const S: usize> {
     x: &'a mut Rows<N, S>,
     velocity: &'a mut Rows<N, S>,
     best: &'a Rows<N, S>,
-    u: (&'a Rows<N, S>, &'a Rows<N, S>),
+    stream: &'a mut Stream,
+    u: (&'a mut [f64; S], &'a mut [f64; S]),
+    /// The instruction set the moves and their draws run with.
+    kernel: Kernel,
     gathered: &'a mut [f64; S],
     /// The neighbourhood best of each particle (its length is the swarm's).
     social: &'a [usize],
@@ -746,35 +766,27 @@ struct Moves<'a, const N: usize, const S: usize> {
 }
 
 impl<const N: usize, const S: usize> Moves<'_, N, S> {
-    /// Runs the moves inside a function compiled for the widest vector unit the processor
-    /// has (AVX-512 or AVX2 through `pulp`'s safe dispatch, as the batched kinematics does;
-    /// the baseline otherwise): the loops are plain code the compiler vectorises at that
-    /// width. No fused multiply-add is formed (Rust never contracts a product and a sum), so
-    /// every width gives the bits of the scalar code.
+    /// Runs the moves inside a function compiled for the tick's kernel (AVX-512 or AVX2
+    /// through `pulp`'s safe dispatch, as the batched kinematics does; the baseline
+    /// otherwise): the loops are plain code the compiler vectorises at that width, the draws
+    /// the stream's vector kernel. No fused multiply-add is formed (Rust never contracts a
+    /// product and a sum), so every width gives the bits of the scalar code.
     #[inline]
     fn dispatch(self) {
-        #[cfg(target_arch = "x86_64")]
-        match mm_kinematics::Width::detect() {
-            mm_kinematics::Width::Avx512 => {
-                if let Some(simd) = pulp::x86::V4::try_new() {
-                    return pulp::Simd::vectorize(simd, self);
-                }
-            }
-            mm_kinematics::Width::Avx2 => {
-                if let Some(simd) = pulp::x86::V3::try_new() {
-                    return pulp::Simd::vectorize(simd, self);
-                }
-            }
-            mm_kinematics::Width::Baseline => {}
-        }
-        self.run();
+        self.kernel.dispatch(self);
     }
 
+    /// The uniforms' order: entry by entry of Θ, one fill of u1 for the swarm then one of
+    /// u2 (particle p from slot p; see the `stream` module for a fill's blocks). The
+    /// stream's numbers do not depend on the width, nor does this order.
     #[inline(always)]
     fn run(self) {
         let n = self.social.len();
         let (lo, hi) = self.bounds;
+        let (u1, u2) = self.u;
         for i in 0..self.dim {
+            self.stream.fill_with(self.kernel, &mut u1[..n]);
+            self.stream.fill_with(self.kernel, &mut u2[..n]);
             let best = self.best.row(i);
             for (g, &nb) in self.gathered[..n].iter_mut().zip(self.social) {
                 *g = best[nb];
@@ -784,7 +796,7 @@ impl<const N: usize, const S: usize> Moves<'_, N, S> {
                 &mut self.velocity.row_mut(i)[..n],
                 &best[..n],
                 &self.gathered[..n],
-                (&self.u.0.row(i)[..n], &self.u.1.row(i)[..n]),
+                (&u1[..n], &u2[..n]),
                 (lo.get(i), hi.get(i)),
                 self.weights,
             );
@@ -867,7 +879,7 @@ impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for P
         velocity: &Motion<N>,
         target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
-        self.tick_with::<true, O>(problem, current, velocity, target)
+        self.tick_with::<true, O>(problem, current, velocity, target, Width::detect())
     }
 
     fn reseed(&mut self, seed: u64) {
@@ -882,6 +894,9 @@ impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for P
 #[cfg(test)]
 mod tests {
     use mm_kinematics::iiwa14;
+
+    use rand::{RngExt, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
 
     use super::*;
     use crate::trajectory::{Circle, Rectangle, Rhodonea, Trajectory};
@@ -975,6 +990,8 @@ mod tests {
     /// The swarm evaluated in one batch gives the same ticks, bit for bit, as the same swarm
     /// evaluated one particle at a time (the pre-batch code path): 15 chained ticks per run,
     /// three paths, both constraint sets, three seeds each, every field of every outcome.
+    /// The batched runs draw and move at the widest width, the single-state ones at the
+    /// baseline.
     #[test]
     fn batched_evaluation_equals_single_state_evaluation_bit_for_bit() {
         let paths: [&dyn Trajectory; 3] =
@@ -994,10 +1011,22 @@ mod tests {
                     for step in 1..=15 {
                         let target = Target::from(path.position(step as f64 * 0.01));
                         let oa = batch
-                            .tick_with::<true, _>(problem, &a, &Motion::REST, &target)
+                            .tick_with::<true, _>(
+                                problem,
+                                &a,
+                                &Motion::REST,
+                                &target,
+                                Width::detect(),
+                            )
                             .unwrap();
                         let ob = single
-                            .tick_with::<false, _>(problem, &b, &Motion::REST, &target)
+                            .tick_with::<false, _>(
+                                problem,
+                                &b,
+                                &Motion::REST,
+                                &target,
+                                Width::Baseline,
+                            )
                             .unwrap();
                         // `==` on f64 would let -0.0 equal 0.0: compare the bits.
                         let bits = |o: &TickOutcome<7>| {
@@ -1021,6 +1050,50 @@ mod tests {
             }
         }
         assert_eq!(ticks, 270);
+    }
+
+    /// Every width this processor offers gives the same ticks bit for bit (the random stream,
+    /// the moves and the batched kinematics together): swarms of 100, 37 (not a multiple of
+    /// the stream's lanes nor of any vector width) and 3, both constraint sets, 8 chained
+    /// ticks each.
+    #[test]
+    fn every_width_gives_the_same_ticks_bit_for_bit() {
+        let problems = [
+            TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap(),
+            TrackingProblem::new(iiwa14::<7>(), 0.01).unwrap(),
+        ];
+        let mut runs = 0;
+        for problem in &problems {
+            for swarm in [100, 37, 3] {
+                let params = PsoParams {
+                    swarm_size: Some(swarm),
+                    max_iterations: Some(25),
+                    ..PsoParams::default()
+                };
+                let mut digests = Vec::new();
+                for width in Width::ALL.into_iter().filter(|w| w.is_available()) {
+                    let mut pso = Pso::<7, 100>::new(params, 21).unwrap();
+                    let mut s = problem.robot().home();
+                    let mut digest = Vec::new();
+                    for step in 1..=8 {
+                        let target = Target::from(Circle::paper().position(step as f64 * 0.01));
+                        let o = pso
+                            .tick_with::<true, _>(problem, &s, &Motion::REST, &target, width)
+                            .unwrap();
+                        digest.push(o.objective.to_bits());
+                        digest.extend((0..10).map(|i| o.state.get(i).to_bits()));
+                        digest.push(u64::from(o.evaluations));
+                        s = o.state;
+                    }
+                    digests.push((width.name(), digest));
+                }
+                for (name, d) in &digests[1..] {
+                    assert_eq!(d, &digests[0].1, "{name} against {}", digests[0].0);
+                }
+                runs += 1;
+            }
+        }
+        assert_eq!(runs, 6);
     }
 
     fn run(pso: &mut Pso<7, 100>, problem: &TrackingProblem<7>, ticks: usize) -> [u64; 2] {

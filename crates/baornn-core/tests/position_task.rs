@@ -8,25 +8,27 @@ use baornn_core::prelude::*;
 /// (path, BAORNN mean settled g over seeds 0..10, DLS 2-iteration settled g, short PSO all g)
 /// as `f64::to_bits`, printed by the same runs at 3db5e08; the PSO column re-recorded when PSO
 /// took MATLAB's inertia update (it also runs when no best improved) and its one-draw
-/// neighbourhoods, which change its random stream (nothing else moved).
+/// neighbourhoods, which change its random stream (nothing else moved), and again when PSO
+/// took its vectorised random stream (eight xoshiro256+ lanes; the BAORNN and DLS columns
+/// did not move).
 const RECORDED: [(&str, u64, u64, u64); 3] = [
     (
         "circle",
         0x3f7e1930dd928e2e,
         0x3ee70e366734311a,
-        0x3fdd4d7628ffea8a,
+        0x3fdd450855b5d83b,
     ),
     (
         "rectangle",
         0x3f7c801013fe4a0b,
         0x3e919c2aa409257b,
-        0x3fd02ade214c42d8,
+        0x3fd02d1767734676,
     ),
     (
         "rhodonea",
         0x3f7e3c7ceb269473,
         0x3dea3d983cec21f0,
-        0x3fd2c171f490b810,
+        0x3fd2c19b22e78636,
     ),
 ];
 
@@ -83,6 +85,9 @@ fn position_task_reproduces_the_recorded_table_bit_for_bit() {
     let a = figures(&default);
     let b = figures(&task);
     assert_eq!(a, b, "TipPosition and TaskObjective::position differ");
+    for ((name, ..), got) in RECORDED.iter().zip(&a) {
+        println!("{name}: {:#018x} {:#018x} {:#018x}", got[0], got[1], got[2]);
+    }
     for ((name, baornn, dls, pso), got) in RECORDED.iter().zip(&a) {
         assert_eq!(got[0], *baornn, "{name}: BAORNN Table 1 figure moved");
         assert_eq!(got[1], *dls, "{name}: DLS figure moved");

@@ -2,8 +2,15 @@
 //! ticks, on every base kind, with and without joint velocity limits, swarm sizes that are
 //! and are not a multiple of any vector width, the neighbourhood that spans the whole swarm,
 //! a pose objective, a clearance constraint and a chain with fewer joints than its capacity,
-//! against the digests the same runs printed at 9f9aae3 (before the faster swarm update).
-//! A change to PSO's arithmetic or its random stream moves them; a change of speed must not.
+//! against the digests the same runs printed when PSO took its vectorised random stream
+//! (eight xoshiro256+ lanes, `pso::stream`; branch psorng after a5020ab). That stream changed
+//! every draw, so the digests recorded at 9f9aae3 (before the faster swarm update, and equal
+//! up to a5020ab) were re-recorded then; nothing else in the tick changed. The stream gives
+//! the same numbers at every vector width (tested in `pso`), so these digests hold on SSE2,
+//! AVX2 and AVX-512 machines alike. A change to PSO's arithmetic or its random stream moves
+//! them; a change of speed must not. Two runs end every tick at the warm start and so pin
+//! the tick's bookkeeping rather than the stream: the pose objective (also at 9f9aae3) and,
+//! with this stream, robot 0's swarm of 2 (its two constraint sets then give one digest).
 
 mod common;
 
@@ -167,50 +174,50 @@ fn digests() -> Vec<(String, u64)> {
     out
 }
 
-/// Printed by `digests()` at 9f9aae3 (`cargo test -p baornn-core --test pso_recorded --
-/// --nocapture`).
+/// Printed by `digests()` with the vectorised stream (`cargo test -p baornn-core --test
+/// pso_recorded -- --nocapture`).
 const RECORDED: &[u64] = &[
-    0xfafdc26b6a98bbac, // robot 0 paper swarm 37
-    0x25ca502e717c5c4d, // robot 0 paper swarm 8
-    0x7c767a21011fb447, // robot 0 paper swarm 2
-    0x02d40e5d5a5ad270, // robot 0 limits swarm 37
-    0xf3adb7fa75a7e7b4, // robot 0 limits swarm 8
-    0x85d5abb813605322, // robot 0 limits swarm 2
-    0x512f4f5990389335, // robot 1 paper swarm 37
-    0xcd8f0f00c4959ad4, // robot 1 paper swarm 8
-    0xa766f3cd14c989e3, // robot 1 paper swarm 2
-    0xbdcd1ea25597a61b, // robot 1 limits swarm 37
-    0x7a3b93b1bf9ead62, // robot 1 limits swarm 8
-    0x840894f9f19935e9, // robot 1 limits swarm 2
-    0xdf40949b19412903, // robot 2 paper swarm 37
-    0xfb5b07eafb184d51, // robot 2 paper swarm 8
-    0x3134250f2226c706, // robot 2 paper swarm 2
-    0x5a556c13941e3778, // robot 2 limits swarm 37
-    0xa87fe8d7904dd0ea, // robot 2 limits swarm 8
-    0xdd08c397b1c1694f, // robot 2 limits swarm 2
-    0xb657fa1a2eb4c37e, // robot 3 paper swarm 37
-    0x0e09a315374747fe, // robot 3 paper swarm 8
-    0x100b8e0a9b606ddc, // robot 3 paper swarm 2
-    0x8de5e4e3ea3f18aa, // robot 3 limits swarm 37
-    0x3683db46dbd2d28e, // robot 3 limits swarm 8
-    0xec4dd6cad8803704, // robot 3 limits swarm 2
-    0x03261f406bea6224, // robot 4 paper swarm 37
-    0x1c7c17e10d9aa0bd, // robot 4 paper swarm 8
-    0xa5faad44001f3701, // robot 4 paper swarm 2
-    0xb63c87f89f8e85dc, // robot 4 limits swarm 37
-    0x25ec2e4e5924b0b9, // robot 4 limits swarm 8
-    0x1f90413afbedd066, // robot 4 limits swarm 2
-    0x856690a4910e3440, // robot 5 paper swarm 37
-    0x7a1c4b1e24b4d568, // robot 5 paper swarm 8
-    0xeca49e82f6c814c0, // robot 5 paper swarm 2
-    0x660ab521823b20ec, // robot 5 limits swarm 37
-    0xf44716012c195d55, // robot 5 limits swarm 8
-    0x22a67091d1f69eab, // robot 5 limits swarm 2
-    0x3c8c26240f246132, // matlab defaults
-    0x2f4746611173ab8d, // whole-swarm neighbourhood, joint span
+    0x3b7bb69dbfddc736, // robot 0 paper swarm 37
+    0x49f0931961a056b5, // robot 0 paper swarm 8
+    0x7dd955cd52d9111b, // robot 0 paper swarm 2
+    0x4f3df4ec21a20a54, // robot 0 limits swarm 37
+    0x69af0d02b872a38f, // robot 0 limits swarm 8
+    0x7dd955cd52d9111b, // robot 0 limits swarm 2
+    0xada4fc727d7c4560, // robot 1 paper swarm 37
+    0x5547c42a8f4e2882, // robot 1 paper swarm 8
+    0x205a8f3d1234691e, // robot 1 paper swarm 2
+    0x59fc3d09ab5a1381, // robot 1 limits swarm 37
+    0xcb67ff53e4ff937d, // robot 1 limits swarm 8
+    0xa579470a326cde28, // robot 1 limits swarm 2
+    0xab59ed4d545e8a62, // robot 2 paper swarm 37
+    0xf17fcc9b7c781d29, // robot 2 paper swarm 8
+    0x0dd5a5c4fa27759d, // robot 2 paper swarm 2
+    0x4d8d0fb180d4bd6f, // robot 2 limits swarm 37
+    0xe7017f5d2b854adf, // robot 2 limits swarm 8
+    0x2bf7ab35955c7d19, // robot 2 limits swarm 2
+    0xf198c03f87e30436, // robot 3 paper swarm 37
+    0x64135b703eb9abf8, // robot 3 paper swarm 8
+    0x6fe2a987cbb41424, // robot 3 paper swarm 2
+    0x1da265a5c8f868e2, // robot 3 limits swarm 37
+    0x8789f8770b96c7a7, // robot 3 limits swarm 8
+    0xdb2edf05fca7caec, // robot 3 limits swarm 2
+    0x82964f5a101b13eb, // robot 4 paper swarm 37
+    0x3235d1a64f940ea1, // robot 4 paper swarm 8
+    0x80bd9b8fd6dbfd09, // robot 4 paper swarm 2
+    0x016051a3cbde54e1, // robot 4 limits swarm 37
+    0x05a396299b9e062e, // robot 4 limits swarm 8
+    0xe8bd722f7e5e1c27, // robot 4 limits swarm 2
+    0x8260e6e57fc809ff, // robot 5 paper swarm 37
+    0xdb6faca16fe291f2, // robot 5 paper swarm 8
+    0x3ee47a8a03c462ed, // robot 5 paper swarm 2
+    0xe2f7aed82542b793, // robot 5 limits swarm 37
+    0xb0fe50f5e579fcb6, // robot 5 limits swarm 8
+    0xa914d3d24cfd6a62, // robot 5 limits swarm 2
+    0x0223b2b9ee87c0e2, // matlab defaults
+    0x1cea7903469be898, // whole-swarm neighbourhood, joint span
     0x2bac145ac692f3ba, // pose objective
-    0x434339feb414b7f0, // clearance
-    0xa23796119b8fa45b, // capacity 9, seven joints
+    0x3fe541f67ebbaef4, // clearance
+    0x6df41e5994638f49, // capacity 9, seven joints
 ];
 
 #[test]
