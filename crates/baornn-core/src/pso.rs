@@ -36,8 +36,8 @@
 //! (`best_of_draw_rank`): the same distribution, one draw a particle instead of N − 1 (the
 //! draws were 60% of a tick).
 //!
-//! Random stream (since the commit after a5020ab; it changed every PSO result, same seed or
-//! not): the uniforms come from eight xoshiro256+ generators stepped side by side in vector
+//! Random stream (since 9fdbc66, which changed every PSO result: the same seed gives other
+//! numbers than before): the uniforms come from eight xoshiro256+ generators stepped side by side in vector
 //! registers (the `stream` submodule: lane 0 seeded from the `u64` seed by SplitMix64, lane
 //! l + 1 lane l jumped 2^128 steps ahead, uniforms from the top 52 bits), in blocks of eight
 //! whose lane l always fills slot l, so the numbers are the same on SSE2, AVX2 and AVX-512

@@ -3,7 +3,7 @@
 //! and are not a multiple of any vector width, the neighbourhood that spans the whole swarm,
 //! a pose objective, a clearance constraint and a chain with fewer joints than its capacity,
 //! against the digests the same runs printed when PSO took its vectorised random stream
-//! (eight xoshiro256+ lanes, `pso::stream`; branch psorng after a5020ab). That stream changed
+//! (eight xoshiro256+ lanes, `pso::stream`, at 9fdbc66). That stream changed
 //! every draw, so the digests recorded at 9f9aae3 (before the faster swarm update, and equal
 //! up to a5020ab) were re-recorded then; nothing else in the tick changed. The stream gives
 //! the same numbers at every vector width (tested in `pso`), so these digests hold on SSE2,

@@ -6,7 +6,7 @@
 //! and Vigna). Lane 0 is seeded from the one `u64` seed as `rand_xoshiro`'s
 //! `Xoshiro256Plus::seed_from_u64` does (four SplitMix64 outputs); lane l + 1 is lane l after
 //! one `jump()` (2^128 steps ahead), so the eight lanes walk non-overlapping stretches of the
-//! same period-2^256 − 1 sequence. One [`Stream::block`] steps every lane once and turns each
+//! same period-2^256 − 1 sequence. One block (`block`) steps every lane once and turns each
 //! lane's output into a uniform in [0, 1) from its top 52 bits:
 //! `f64::from_bits((x >> 12) | 0x3FF0_0000_0000_0000) − 1.0` (a multiple of 2^−52; the bit
 //! pattern is a number in [1, 2), and the subtraction is exact). xoshiro256+ is the member of
@@ -19,9 +19,10 @@
 //! arithmetic (adds, xors, shifts) that the compiler runs 2, 4 or 8 lanes at a time.
 //!
 //! **The same numbers on every machine.** Lane l of a block always writes slot l of that
-//! block; the arithmetic is integer (exact) plus one exact subtraction, so the code compiled
-//! for SSE2, AVX2 or AVX-512 (through `pulp`'s dispatch, [`Stream::fill`]) gives the same bits
-//! (tested for every width this processor has). A fill of `len` values takes
+//! block; the arithmetic is integer (exact) plus one exact subtraction, so the kernels for
+//! SSE2 (plain code), AVX2 (two `u64x4` a state word) and AVX-512 (one `u64x8`), written with
+//! `pulp`'s safe x86 wrappers and run inside its dispatch ([`Stream::fill_at`], or PSO's
+//! moves), give the same bits (tested for every width this processor has). A fill of `len` values takes
 //! ⌈len / 8⌉ blocks; the unused lanes of a last, partial block are dropped, so the stream's
 //! position after a fill depends on `len` only.
 
