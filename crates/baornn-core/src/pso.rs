@@ -207,8 +207,10 @@ pub struct Pso<const N: usize, const S: usize> {
     /// neighbourhood best is drawn from.
     order: [usize; S],
     rank: [usize; S],
-    /// (sort key, particle) pairs in the order being sorted (see the sort in the tick).
+    /// (sort key, particle) pairs in the order being sorted (see [`sort_swarm`]).
     sorting: [(i64, usize); S],
+    /// The particles whose personal best changed since the last sort.
+    moved: [bool; S],
     clock: Option<Clock>,
 }
 
@@ -299,6 +301,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             order: [0; S],
             rank: [0; S],
             sorting: [(0, 0); S],
+            moved: [false; S],
             clock: None,
         }
     }
@@ -336,6 +339,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         for (i, o) in self.order.iter_mut().enumerate() {
             *o = i;
         }
+        self.rank.fill(0);
+        self.sorting.fill((0, 0));
+        self.moved.fill(false);
         Ok(())
     }
 
@@ -508,6 +514,8 @@ impl<const N: usize, const S: usize> Pso<N, S> {
 
         let g_start = self.best_value[0];
         let mut cut = None;
+        // Whether `order` is already the sort of an earlier iteration (see `sort_swarm`).
+        let mut sorted = false;
         while iterations < max_iterations {
             if deadline.expired() {
                 cut = Some(ExitReason::TimeBudget);
@@ -521,29 +529,15 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             // swarm by personal best once, draw R by inverting that tail with one uniform,
             // and skip over the particle itself: the same law as k draws, for one.
             if neighbors < n {
-                // Insertion sort: the order of the last iteration is nearly right (bests only
-                // fall, a few at a time), so this is close to one pass. It sorts (key,
-                // particle) pairs, the key the integer `f64::total_cmp` compares (its own bit
-                // transform): the same stable sort of the same order by the same comparison,
-                // so the same result, with a shift comparing two integers of one array
-                // instead of two values fetched through `order`.
-                let pairs = &mut self.sorting[..n];
-                for (pair, &i) in pairs.iter_mut().zip(&self.order[..n]) {
-                    *pair = (total_order_key(self.best_value[i]), i);
-                }
-                for i in 1..n {
-                    let item = pairs[i];
-                    let mut j = i;
-                    while j > 0 && pairs[j - 1].0 > item.0 {
-                        pairs[j] = pairs[j - 1];
-                        j -= 1;
-                    }
-                    pairs[j] = item;
-                }
-                for (r, &(_, i)) in pairs.iter().enumerate() {
-                    self.order[r] = i;
-                    self.rank[i] = r;
-                }
+                sort_swarm(
+                    &self.best_value[..n],
+                    &mut self.order[..n],
+                    &mut self.rank[..n],
+                    &mut self.moved[..n],
+                    &mut self.sorting[..n],
+                    sorted,
+                );
+                sorted = true;
             }
             let (k, m) = (neighbors - 1, n - 1);
             let mut filled = 0;
@@ -591,6 +585,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                     self.best_value[p] = self.value[p];
                     self.best_position.put(p, &self.position[p]);
                     self.best_commands[p] = self.commands[p];
+                    self.moved[p] = true;
                 }
             }
             iterations += 1;
@@ -673,6 +668,85 @@ fn best_of_draw_rank(u: f64, m: usize, k: usize) -> usize {
         }
         r += 1;
     }
+}
+
+/// Sorts the swarm by personal best: `order` becomes the stable sort of itself by
+/// [`total_order_key`] of `best` (the integer `f64::total_cmp` compares), `rank` its inverse,
+/// and `moved` is cleared. Without `incremental` it is an insertion sort of (key, particle)
+/// pairs (the order of the last iteration is nearly right, so it is close to one pass).
+/// With `incremental`, `order` and `rank` must be such a sort's result, after which only the
+/// particles flagged in `moved` changed their bests: the others are still in sorted order,
+/// so the moved ones are taken out, sorted among themselves and merged back, ties going to
+/// the earlier place in `order`. That is the stable sort's own result (sorted by key, then by
+/// the place before), without shifting the unmoved particles one place at a time past each
+/// moved one. `pairs` is scratch of `order`'s length.
+fn sort_swarm(
+    best: &[f64],
+    order: &mut [usize],
+    rank: &mut [usize],
+    moved: &mut [bool],
+    pairs: &mut [(i64, usize)],
+    incremental: bool,
+) {
+    fn insertion_sort(pairs: &mut [(i64, usize)]) {
+        for i in 1..pairs.len() {
+            let item = pairs[i];
+            let mut j = i;
+            while j > 0 && pairs[j - 1].0 > item.0 {
+                pairs[j] = pairs[j - 1];
+                j -= 1;
+            }
+            pairs[j] = item;
+        }
+    }
+    let n = order.len();
+    if !incremental {
+        for (pair, &i) in pairs.iter_mut().zip(order.iter()) {
+            *pair = (total_order_key(best[i]), i);
+        }
+        insertion_sort(pairs);
+        for (r, &(_, i)) in pairs.iter().enumerate() {
+            order[r] = i;
+            rank[i] = r;
+        }
+    } else {
+        let kept = order.iter().filter(|&&i| !moved[i]).count();
+        if kept == n {
+            return;
+        }
+        let (mut a, mut b) = (0, kept);
+        for &i in order.iter() {
+            let pair = (total_order_key(best[i]), i);
+            if moved[i] {
+                pairs[b] = pair;
+                b += 1;
+            } else {
+                pairs[a] = pair;
+                a += 1;
+            }
+        }
+        let (still, fresh) = pairs.split_at_mut(kept);
+        insertion_sort(fresh);
+        let (mut a, mut b) = (0, 0);
+        for (r, slot) in order.iter_mut().enumerate() {
+            // `rank` still holds the old places of the two heads (only placed ones change).
+            let take_still = b == fresh.len()
+                || (a < still.len() && {
+                    let ((ka, ia), (kb, ib)) = (still[a], fresh[b]);
+                    ka < kb || (ka == kb && rank[ia] < rank[ib])
+                });
+            let i = if take_still {
+                a += 1;
+                still[a - 1].1
+            } else {
+                b += 1;
+                fresh[b - 1].1
+            };
+            *slot = i;
+            rank[i] = r;
+        }
+    }
+    moved.fill(false);
 }
 
 /// The integer whose order is [`f64::total_cmp`]'s: the transform that function applies to
@@ -949,6 +1023,46 @@ mod tests {
                     (c - expected).abs() <= 5.0 * expected.sqrt() + 3.0,
                     "r={r}: {c} draws, {expected} expected"
                 );
+            }
+        }
+    }
+
+    /// The incremental sort gives the full stable sort's order and ranks, over random swarms
+    /// with many ties (+∞ included) and random subsets of changed bests, up and down.
+    #[test]
+    fn incremental_sort_equals_the_stable_sort() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        for _ in 0..400 {
+            let n = rng.random_range(1..70);
+            let value = |rng: &mut Xoshiro256PlusPlus| {
+                let v = rng.random_range(0..12);
+                if v == 11 {
+                    f64::INFINITY
+                } else {
+                    v as f64
+                }
+            };
+            let mut best: Vec<f64> = (0..n).map(|_| value(&mut rng)).collect();
+            let mut order: Vec<usize> = (0..n).collect();
+            let mut rank = vec![0; n];
+            let mut moved = vec![false; n];
+            let mut pairs = vec![(0, 0); n];
+            sort_swarm(&best, &mut order, &mut rank, &mut moved, &mut pairs, false);
+            for round in 0..8 {
+                let mut want = order.clone();
+                for p in 0..n {
+                    if rng.random_range(0..4) == 0 {
+                        best[p] = value(&mut rng);
+                        moved[p] = true;
+                    }
+                }
+                want.sort_by(|&a, &b| best[a].total_cmp(&best[b]));
+                sort_swarm(&best, &mut order, &mut rank, &mut moved, &mut pairs, true);
+                assert_eq!(order, want, "n {n} round {round}");
+                for (r, &i) in order.iter().enumerate() {
+                    assert_eq!(rank[i], r);
+                }
+                assert!(moved.iter().all(|m| !m));
             }
         }
     }
