@@ -36,13 +36,25 @@
 //! (`best_of_draw_rank`): the same distribution, one draw a particle instead of N − 1 (the
 //! draws were 60% of a tick).
 //!
+//! Random stream (since 9fdbc66, which changed every PSO result: the same seed gives other
+//! numbers than before): the uniforms come from eight xoshiro256+ generators stepped side by side in vector
+//! registers (the `stream` submodule: lane 0 seeded from the `u64` seed by SplitMix64, lane
+//! l + 1 lane l jumped 2^128 steps ahead, uniforms from the top 52 bits), in blocks of eight
+//! whose lane l always fills slot l, so the numbers are the same on SSE2, AVX2 and AVX-512
+//! machines. Before, one serial `Xoshiro256PlusPlus` drew them one at a time, a dependency
+//! chain of about 16 instructions a draw and most of the tick's own loop. The order a tick
+//! draws in: the initial swarm entry by entry of Θ (particle p's position uniform from slot
+//! p of that entry's fill, then its velocity uniform likewise; particle 0's position draw is
+//! unused, it is the warm start); then each iteration, if the neighbourhoods are smaller
+//! than the swarm, one fill of a uniform per particle for the neighbourhood draw, and the
+//! moves' (u1, u2) entry by entry, a fill of u1 for the swarm then one of u2 (see
+//! `Moves::run`). A fill's last, partial block drops its unused lanes.
+//!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
 
 use core::time::Duration;
 
-use mm_kinematics::{BaseCommand, RobotState};
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
+use mm_kinematics::{BaseCommand, RobotState, Width};
 
 use crate::budget::{check_duration, default_clock, Clock, Deadline};
 use crate::error::CoreError;
@@ -51,6 +63,9 @@ use crate::objective::{Objective, Target};
 use crate::problem::TrackingProblem;
 use crate::projection::{Constraint, FeasibleSet};
 use crate::solver::{check_tick_inputs, finish_tick, ExitReason, TickOutcome, TrackingSolver};
+
+mod stream;
+use stream::{Kernel, Stream};
 
 /// Stall window of the stopping rule (MATLAB's default `MaxStallIterations`).
 const MAX_STALL_WINDOW: usize = 64;
@@ -162,7 +177,7 @@ impl PsoParams {
 pub struct Pso<const N: usize, const S: usize> {
     params: PsoParams,
     /// `None` only in [`Pso::unseeded`], which must be const.
-    rng: Option<Xoshiro256PlusPlus>,
+    rng: Option<Stream>,
     /// This iteration's particles one state each, as the objective takes them.
     position: [RobotState<N>; S],
     /// The swarm's positions, velocities and personal bests entry by entry (see [`Rows`]),
@@ -170,10 +185,11 @@ pub struct Pso<const N: usize, const S: usize> {
     x: Rows<N, S>,
     velocity: Rows<N, S>,
     best_position: Rows<N, S>,
-    /// This iteration's uniforms of the moves, (u1, u2) per entry and particle, drawn in
-    /// the stream's order before the arithmetic.
-    u1: Rows<N, S>,
-    u2: Rows<N, S>,
+    /// This iteration's uniforms of the neighbourhood draws, one per particle.
+    draws: [f64; S],
+    /// One entry's uniforms of the moves, u1 and u2 per particle (see `Moves::run`).
+    u1: [f64; S],
+    u2: [f64; S],
     /// One entry of every particle's neighbourhood best, gathered for the move of that entry.
     gathered: [f64; S],
     /// The tail products of [`best_of_draw_rank`] for this iteration's (m, k), as far as the
@@ -191,8 +207,10 @@ pub struct Pso<const N: usize, const S: usize> {
     /// neighbourhood best is drawn from.
     order: [usize; S],
     rank: [usize; S],
-    /// (sort key, particle) pairs in the order being sorted (see the sort in the tick).
+    /// (sort key, particle) pairs in the order being sorted (see [`sort_swarm`]).
     sorting: [(i64, usize); S],
+    /// The particles whose personal best changed since the last sort.
+    moved: [bool; S],
     clock: Option<Clock>,
 }
 
@@ -218,7 +236,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     /// Restarts the random stream from `seed` (as [`TrackingSolver::reseed`], callable
     /// without naming the objective type).
     pub fn reseed(&mut self, seed: u64) {
-        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        self.rng = Some(Stream::new(seed));
     }
 
     /// "pso" (as [`TrackingSolver::name`]).
@@ -270,8 +288,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             x: Rows::ZERO,
             velocity: Rows::ZERO,
             best_position: Rows::ZERO,
-            u1: Rows::ZERO,
-            u2: Rows::ZERO,
+            draws: [0.0; S],
+            u1: [0.0; S],
+            u2: [0.0; S],
             gathered: [0.0; S],
             tails: [0.0; S],
             best_value: [0.0; S],
@@ -282,6 +301,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             order: [0; S],
             rank: [0; S],
             sorting: [(0, 0); S],
+            moved: [false; S],
             clock: None,
         }
     }
@@ -301,17 +321,14 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             }
         }
         self.params = params;
-        self.rng = Some(Xoshiro256PlusPlus::seed_from_u64(seed));
+        self.rng = Some(Stream::new(seed));
         self.position.fill(RobotState::default());
-        for rows in [
-            &mut self.x,
-            &mut self.velocity,
-            &mut self.best_position,
-            &mut self.u1,
-            &mut self.u2,
-        ] {
+        for rows in [&mut self.x, &mut self.velocity, &mut self.best_position] {
             *rows = Rows::ZERO;
         }
+        self.draws.fill(0.0);
+        self.u1.fill(0.0);
+        self.u2.fill(0.0);
         self.gathered.fill(0.0);
         self.tails.fill(0.0);
         self.best_value.fill(f64::INFINITY);
@@ -322,6 +339,9 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         for (i, o) in self.order.iter_mut().enumerate() {
             *o = i;
         }
+        self.rank.fill(0);
+        self.sorting.fill((0, 0));
+        self.moved.fill(false);
         Ok(())
     }
 
@@ -363,12 +383,15 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     }
 
     /// One tick; the swarm is moved (and projected) as a whole, then evaluated in one batch.
+    /// The random stream and the moves run compiled for `width` (the baseline where the
+    /// processor lacks it); every width gives the same bits.
     fn tick_with<const BATCH: bool, O: Objective<N>>(
         &mut self,
         problem: &TrackingProblem<N, O>,
         current: &RobotState<N>,
         velocity: &Motion<N>,
         target: &Target,
+        width: Width,
     ) -> Result<TickOutcome<N>, CoreError> {
         if self.rng.is_none() {
             return Err(CoreError::Unseeded);
@@ -390,6 +413,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         };
         let max_iterations = self.params.max_iterations_for(dim);
         let set = problem.feasible_set_from(current, velocity);
+        let kernel = Kernel::new(width);
 
         // Initial box: one tick's reach around Θ_k (see the module docs).
         let (centre, reach) = set.base_box();
@@ -429,18 +453,24 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         let mut evaluations = 0u32;
         let mut g_best = f64::INFINITY;
         let mut i_best = 0usize;
+        // The initial swarm's uniforms, entry by entry: the positions' row, then the
+        // velocities' (particle p's from slot p; particle 0's position draw is unused).
+        for i in 0..dim {
+            rng.fill_at(width, &mut self.x.row_mut(i)[..n]);
+            rng.fill_at(width, &mut self.velocity.row_mut(i)[..n]);
+        }
         for p in 0..n {
             let mut x = *start;
             let mut v = RobotState::<N>::default();
             if p > 0 {
                 for i in 0..dim {
                     let (a, b) = (lo.get(i), hi.get(i));
-                    x.set(i, a + (b - a) * rng.random::<f64>());
+                    x.set(i, a + (b - a) * self.x.row(i)[p]);
                 }
             }
             for i in 0..dim {
                 let range = hi.get(i) - lo.get(i);
-                v.set(i, range * (2.0 * rng.random::<f64>() - 1.0));
+                v.set(i, range * (2.0 * self.velocity.row(i)[p] - 1.0));
             }
             let command = set.project(&mut x);
             self.position[p] = x;
@@ -484,6 +514,8 @@ impl<const N: usize, const S: usize> Pso<N, S> {
 
         let g_start = self.best_value[0];
         let mut cut = None;
+        // Whether `order` is already the sort of an earlier iteration (see `sort_swarm`).
+        let mut sorted = false;
         while iterations < max_iterations {
             if deadline.expired() {
                 cut = Some(ExitReason::TimeBudget);
@@ -497,37 +529,26 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             // swarm by personal best once, draw R by inverting that tail with one uniform,
             // and skip over the particle itself: the same law as k draws, for one.
             if neighbors < n {
-                // Insertion sort: the order of the last iteration is nearly right (bests only
-                // fall, a few at a time), so this is close to one pass. It sorts (key,
-                // particle) pairs, the key the integer `f64::total_cmp` compares (its own bit
-                // transform): the same stable sort of the same order by the same comparison,
-                // so the same result, with a shift comparing two integers of one array
-                // instead of two values fetched through `order`.
-                let pairs = &mut self.sorting[..n];
-                for (pair, &i) in pairs.iter_mut().zip(&self.order[..n]) {
-                    *pair = (total_order_key(self.best_value[i]), i);
-                }
-                for i in 1..n {
-                    let item = pairs[i];
-                    let mut j = i;
-                    while j > 0 && pairs[j - 1].0 > item.0 {
-                        pairs[j] = pairs[j - 1];
-                        j -= 1;
-                    }
-                    pairs[j] = item;
-                }
-                for (r, &(_, i)) in pairs.iter().enumerate() {
-                    self.order[r] = i;
-                    self.rank[i] = r;
-                }
+                sort_swarm(
+                    &self.best_value[..n],
+                    &mut self.order[..n],
+                    &mut self.rank[..n],
+                    &mut self.moved[..n],
+                    &mut self.sorting[..n],
+                    sorted,
+                );
+                sorted = true;
             }
             let (k, m) = (neighbors - 1, n - 1);
             let mut filled = 0;
+            if neighbors < n {
+                rng.fill_at(width, &mut self.draws[..n]);
+            }
             for p in 0..n {
                 self.social[p] = if neighbors >= n {
                     i_best
                 } else {
-                    let u = rng.random::<f64>();
+                    let u = self.draws[p];
                     let r = best_of_draw_rank_cached(u, m, k, &mut self.tails, &mut filled);
                     let other = self.order[if r < self.rank[p] { r } else { r + 1 }];
                     if self.best_value[other] < self.best_value[p] {
@@ -537,25 +558,14 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                     }
                 };
             }
-            // The uniforms of the moves first, in the stream's order: particle by particle,
-            // (u1, u2) for each entry of Θ in turn. The arithmetic then runs entry by entry
-            // across the swarm (the same operations on the same numbers, so the same bits).
-            let joints = dim - 3;
-            for p in 0..n {
-                for i in 0..3 {
-                    self.u1.cart[i][p] = rng.random::<f64>();
-                    self.u2.cart[i][p] = rng.random::<f64>();
-                }
-                for j in 0..joints {
-                    self.u1.q[j][p] = rng.random::<f64>();
-                    self.u2.q[j][p] = rng.random::<f64>();
-                }
-            }
+            // The moves draw their uniforms as they go (see `Moves::run`).
             let moves = Moves {
                 x: &mut self.x,
                 velocity: &mut self.velocity,
                 best: &self.best_position,
-                u: (&self.u1, &self.u2),
+                stream: &mut rng,
+                u: (&mut self.u1, &mut self.u2),
+                kernel,
                 gathered: &mut self.gathered,
                 social: &self.social[..n],
                 bounds: (&lo, &hi),
@@ -575,6 +585,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
                     self.best_value[p] = self.value[p];
                     self.best_position.put(p, &self.position[p]);
                     self.best_commands[p] = self.commands[p];
+                    self.moved[p] = true;
                 }
             }
             iterations += 1;
@@ -659,6 +670,85 @@ fn best_of_draw_rank(u: f64, m: usize, k: usize) -> usize {
     }
 }
 
+/// Sorts the swarm by personal best: `order` becomes the stable sort of itself by
+/// [`total_order_key`] of `best` (the integer `f64::total_cmp` compares), `rank` its inverse,
+/// and `moved` is cleared. Without `incremental` it is an insertion sort of (key, particle)
+/// pairs (the order of the last iteration is nearly right, so it is close to one pass).
+/// With `incremental`, `order` and `rank` must be such a sort's result, after which only the
+/// particles flagged in `moved` changed their bests: the others are still in sorted order,
+/// so the moved ones are taken out, sorted among themselves and merged back, ties going to
+/// the earlier place in `order`. That is the stable sort's own result (sorted by key, then by
+/// the place before), without shifting the unmoved particles one place at a time past each
+/// moved one. `pairs` is scratch of `order`'s length.
+fn sort_swarm(
+    best: &[f64],
+    order: &mut [usize],
+    rank: &mut [usize],
+    moved: &mut [bool],
+    pairs: &mut [(i64, usize)],
+    incremental: bool,
+) {
+    fn insertion_sort(pairs: &mut [(i64, usize)]) {
+        for i in 1..pairs.len() {
+            let item = pairs[i];
+            let mut j = i;
+            while j > 0 && pairs[j - 1].0 > item.0 {
+                pairs[j] = pairs[j - 1];
+                j -= 1;
+            }
+            pairs[j] = item;
+        }
+    }
+    let n = order.len();
+    if !incremental {
+        for (pair, &i) in pairs.iter_mut().zip(order.iter()) {
+            *pair = (total_order_key(best[i]), i);
+        }
+        insertion_sort(pairs);
+        for (r, &(_, i)) in pairs.iter().enumerate() {
+            order[r] = i;
+            rank[i] = r;
+        }
+    } else {
+        let kept = order.iter().filter(|&&i| !moved[i]).count();
+        if kept == n {
+            return;
+        }
+        let (mut a, mut b) = (0, kept);
+        for &i in order.iter() {
+            let pair = (total_order_key(best[i]), i);
+            if moved[i] {
+                pairs[b] = pair;
+                b += 1;
+            } else {
+                pairs[a] = pair;
+                a += 1;
+            }
+        }
+        let (still, fresh) = pairs.split_at_mut(kept);
+        insertion_sort(fresh);
+        let (mut a, mut b) = (0, 0);
+        for (r, slot) in order.iter_mut().enumerate() {
+            // `rank` still holds the old places of the two heads (only placed ones change).
+            let take_still = b == fresh.len()
+                || (a < still.len() && {
+                    let ((ka, ia), (kb, ib)) = (still[a], fresh[b]);
+                    ka < kb || (ka == kb && rank[ia] < rank[ib])
+                });
+            let i = if take_still {
+                a += 1;
+                still[a - 1].1
+            } else {
+                b += 1;
+                fresh[b - 1].1
+            };
+            *slot = i;
+            rank[i] = r;
+        }
+    }
+    moved.fill(false);
+}
+
 /// The integer whose order is [`f64::total_cmp`]'s: the transform that function applies to
 /// both operands before comparing them as `i64`.
 #[inline(always)]
@@ -731,12 +821,16 @@ fn fly(
     }
 }
 
-/// One iteration's moves, entry by entry across the swarm (see [`fly`]).
+/// One iteration's moves, entry by entry across the swarm (see [`fly`]), drawing their
+/// uniforms from the stream as they go.
 struct Moves<'a, const N: usize, const S: usize> {
     x: &'a mut Rows<N, S>,
     velocity: &'a mut Rows<N, S>,
     best: &'a Rows<N, S>,
-    u: (&'a Rows<N, S>, &'a Rows<N, S>),
+    stream: &'a mut Stream,
+    u: (&'a mut [f64; S], &'a mut [f64; S]),
+    /// The instruction set the moves and their draws run with.
+    kernel: Kernel,
     gathered: &'a mut [f64; S],
     /// The neighbourhood best of each particle (its length is the swarm's).
     social: &'a [usize],
@@ -746,35 +840,27 @@ struct Moves<'a, const N: usize, const S: usize> {
 }
 
 impl<const N: usize, const S: usize> Moves<'_, N, S> {
-    /// Runs the moves inside a function compiled for the widest vector unit the processor
-    /// has (AVX-512 or AVX2 through `pulp`'s safe dispatch, as the batched kinematics does;
-    /// the baseline otherwise): the loops are plain code the compiler vectorises at that
-    /// width. No fused multiply-add is formed (Rust never contracts a product and a sum), so
-    /// every width gives the bits of the scalar code.
+    /// Runs the moves inside a function compiled for the tick's kernel (AVX-512 or AVX2
+    /// through `pulp`'s safe dispatch, as the batched kinematics does; the baseline
+    /// otherwise): the loops are plain code the compiler vectorises at that width, the draws
+    /// the stream's vector kernel. No fused multiply-add is formed (Rust never contracts a
+    /// product and a sum), so every width gives the bits of the scalar code.
     #[inline]
     fn dispatch(self) {
-        #[cfg(target_arch = "x86_64")]
-        match mm_kinematics::Width::detect() {
-            mm_kinematics::Width::Avx512 => {
-                if let Some(simd) = pulp::x86::V4::try_new() {
-                    return pulp::Simd::vectorize(simd, self);
-                }
-            }
-            mm_kinematics::Width::Avx2 => {
-                if let Some(simd) = pulp::x86::V3::try_new() {
-                    return pulp::Simd::vectorize(simd, self);
-                }
-            }
-            mm_kinematics::Width::Baseline => {}
-        }
-        self.run();
+        self.kernel.dispatch(self);
     }
 
+    /// The uniforms' order: entry by entry of Θ, one fill of u1 for the swarm then one of
+    /// u2 (particle p from slot p; see the `stream` module for a fill's blocks). The
+    /// stream's numbers do not depend on the width, nor does this order.
     #[inline(always)]
     fn run(self) {
         let n = self.social.len();
         let (lo, hi) = self.bounds;
+        let (u1, u2) = self.u;
         for i in 0..self.dim {
+            self.stream.fill_with(self.kernel, &mut u1[..n]);
+            self.stream.fill_with(self.kernel, &mut u2[..n]);
             let best = self.best.row(i);
             for (g, &nb) in self.gathered[..n].iter_mut().zip(self.social) {
                 *g = best[nb];
@@ -784,7 +870,7 @@ impl<const N: usize, const S: usize> Moves<'_, N, S> {
                 &mut self.velocity.row_mut(i)[..n],
                 &best[..n],
                 &self.gathered[..n],
-                (&self.u.0.row(i)[..n], &self.u.1.row(i)[..n]),
+                (&u1[..n], &u2[..n]),
                 (lo.get(i), hi.get(i)),
                 self.weights,
             );
@@ -867,7 +953,7 @@ impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for P
         velocity: &Motion<N>,
         target: &Target,
     ) -> Result<TickOutcome<N>, CoreError> {
-        self.tick_with::<true, O>(problem, current, velocity, target)
+        self.tick_with::<true, O>(problem, current, velocity, target, Width::detect())
     }
 
     fn reseed(&mut self, seed: u64) {
@@ -882,6 +968,9 @@ impl<const N: usize, const S: usize, O: Objective<N>> TrackingSolver<N, O> for P
 #[cfg(test)]
 mod tests {
     use mm_kinematics::iiwa14;
+
+    use rand::{RngExt, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
 
     use super::*;
     use crate::trajectory::{Circle, Rectangle, Rhodonea, Trajectory};
@@ -938,6 +1027,46 @@ mod tests {
         }
     }
 
+    /// The incremental sort gives the full stable sort's order and ranks, over random swarms
+    /// with many ties (+∞ included) and random subsets of changed bests, up and down.
+    #[test]
+    fn incremental_sort_equals_the_stable_sort() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        for _ in 0..400 {
+            let n = rng.random_range(1..70);
+            let value = |rng: &mut Xoshiro256PlusPlus| {
+                let v = rng.random_range(0..12);
+                if v == 11 {
+                    f64::INFINITY
+                } else {
+                    v as f64
+                }
+            };
+            let mut best: Vec<f64> = (0..n).map(|_| value(&mut rng)).collect();
+            let mut order: Vec<usize> = (0..n).collect();
+            let mut rank = vec![0; n];
+            let mut moved = vec![false; n];
+            let mut pairs = vec![(0, 0); n];
+            sort_swarm(&best, &mut order, &mut rank, &mut moved, &mut pairs, false);
+            for round in 0..8 {
+                let mut want = order.clone();
+                for p in 0..n {
+                    if rng.random_range(0..4) == 0 {
+                        best[p] = value(&mut rng);
+                        moved[p] = true;
+                    }
+                }
+                want.sort_by(|&a, &b| best[a].total_cmp(&best[b]));
+                sort_swarm(&best, &mut order, &mut rank, &mut moved, &mut pairs, true);
+                assert_eq!(order, want, "n {n} round {round}");
+                for (r, &i) in order.iter().enumerate() {
+                    assert_eq!(rank[i], r);
+                }
+                assert!(moved.iter().all(|m| !m));
+            }
+        }
+    }
+
     /// The sort key orders as `f64::total_cmp` does, specials included.
     #[test]
     fn total_order_key_orders_as_total_cmp() {
@@ -975,6 +1104,8 @@ mod tests {
     /// The swarm evaluated in one batch gives the same ticks, bit for bit, as the same swarm
     /// evaluated one particle at a time (the pre-batch code path): 15 chained ticks per run,
     /// three paths, both constraint sets, three seeds each, every field of every outcome.
+    /// The batched runs draw and move at the widest width, the single-state ones at the
+    /// baseline.
     #[test]
     fn batched_evaluation_equals_single_state_evaluation_bit_for_bit() {
         let paths: [&dyn Trajectory; 3] =
@@ -994,10 +1125,22 @@ mod tests {
                     for step in 1..=15 {
                         let target = Target::from(path.position(step as f64 * 0.01));
                         let oa = batch
-                            .tick_with::<true, _>(problem, &a, &Motion::REST, &target)
+                            .tick_with::<true, _>(
+                                problem,
+                                &a,
+                                &Motion::REST,
+                                &target,
+                                Width::detect(),
+                            )
                             .unwrap();
                         let ob = single
-                            .tick_with::<false, _>(problem, &b, &Motion::REST, &target)
+                            .tick_with::<false, _>(
+                                problem,
+                                &b,
+                                &Motion::REST,
+                                &target,
+                                Width::Baseline,
+                            )
                             .unwrap();
                         // `==` on f64 would let -0.0 equal 0.0: compare the bits.
                         let bits = |o: &TickOutcome<7>| {
@@ -1021,6 +1164,50 @@ mod tests {
             }
         }
         assert_eq!(ticks, 270);
+    }
+
+    /// Every width this processor offers gives the same ticks bit for bit (the random stream,
+    /// the moves and the batched kinematics together): swarms of 100, 37 (not a multiple of
+    /// the stream's lanes nor of any vector width) and 3, both constraint sets, 8 chained
+    /// ticks each.
+    #[test]
+    fn every_width_gives_the_same_ticks_bit_for_bit() {
+        let problems = [
+            TrackingProblem::paper(iiwa14::<7>(), 0.01).unwrap(),
+            TrackingProblem::new(iiwa14::<7>(), 0.01).unwrap(),
+        ];
+        let mut runs = 0;
+        for problem in &problems {
+            for swarm in [100, 37, 3] {
+                let params = PsoParams {
+                    swarm_size: Some(swarm),
+                    max_iterations: Some(25),
+                    ..PsoParams::default()
+                };
+                let mut digests = Vec::new();
+                for width in Width::ALL.into_iter().filter(|w| w.is_available()) {
+                    let mut pso = Pso::<7, 100>::new(params, 21).unwrap();
+                    let mut s = problem.robot().home();
+                    let mut digest = Vec::new();
+                    for step in 1..=8 {
+                        let target = Target::from(Circle::paper().position(step as f64 * 0.01));
+                        let o = pso
+                            .tick_with::<true, _>(problem, &s, &Motion::REST, &target, width)
+                            .unwrap();
+                        digest.push(o.objective.to_bits());
+                        digest.extend((0..10).map(|i| o.state.get(i).to_bits()));
+                        digest.push(u64::from(o.evaluations));
+                        s = o.state;
+                    }
+                    digests.push((width.name(), digest));
+                }
+                for (name, d) in &digests[1..] {
+                    assert_eq!(d, &digests[0].1, "{name} against {}", digests[0].0);
+                }
+                runs += 1;
+            }
+        }
+        assert_eq!(runs, 6);
     }
 
     fn run(pso: &mut Pso<7, 100>, problem: &TrackingProblem<7>, ticks: usize) -> [u64; 2] {
