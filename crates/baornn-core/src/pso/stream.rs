@@ -256,6 +256,25 @@ mod x86 {
         *s = cast(st);
     }
 
+    /// One xoshiro256+ step of state words held as vectors, and its uniforms: the same
+    /// operations at AVX2 (`u64x4`) and AVX-512 (`u64x8`), whose shifts are named per type.
+    macro_rules! step {
+        ($simd:ident, $state:expr, $one:expr, $onef:expr, $shl:ident, $shr:ident) => {{
+            let [s0, s1, s2, s3] = $state;
+            let x = $simd.add_u64s(s0, s3);
+            let bits = $simd.or_u64s($simd.$shr::<12>(x), $one);
+            let u = $simd.sub_f64s($simd.transmute_f64s_u64s(bits), $onef);
+            let t = $simd.$shl::<17>(s1);
+            let s2 = $simd.xor_u64s(s2, s0);
+            let s3 = $simd.xor_u64s(s3, s1);
+            let s1 = $simd.xor_u64s(s1, s2);
+            let s0 = $simd.xor_u64s(s0, s3);
+            let s2 = $simd.xor_u64s(s2, t);
+            let s3 = $simd.or_u64s($simd.$shl::<45>(s3), $simd.$shr::<19>(s3));
+            (u, [s0, s1, s2, s3])
+        }};
+    }
+
     /// One block at AVX2.
     #[inline(always)]
     fn block_v3(simd: V3, st: &mut [[u64x4; 2]; 4]) -> [f64; LANES] {
@@ -263,20 +282,10 @@ mod x86 {
         let onef = simd.splat_f64s(1.0);
         let mut u = [onef; 2];
         for (h, u) in u.iter_mut().enumerate() {
-            let (s0, s1, s2, s3) = (st[0][h], st[1][h], st[2][h], st[3][h]);
-            let x = simd.add_u64s(s0, s3);
-            let bits = simd.or_u64s(simd.shr_const_u64x4::<12>(x), one);
-            *u = simd.sub_f64s(simd.transmute_f64s_u64s(bits), onef);
-            let t = simd.shl_const_u64x4::<17>(s1);
-            let s2 = simd.xor_u64s(s2, s0);
-            let s3 = simd.xor_u64s(s3, s1);
-            let s1 = simd.xor_u64s(s1, s2);
-            let s0 = simd.xor_u64s(s0, s3);
-            let s2 = simd.xor_u64s(s2, t);
-            let s3 = simd.or_u64s(
-                simd.shl_const_u64x4::<45>(s3),
-                simd.shr_const_u64x4::<19>(s3),
-            );
+            let state = [st[0][h], st[1][h], st[2][h], st[3][h]];
+            let (uh, [s0, s1, s2, s3]) =
+                step!(simd, state, one, onef, shl_const_u64x4, shr_const_u64x4);
+            *u = uh;
             (st[0][h], st[1][h], st[2][h], st[3][h]) = (s0, s1, s2, s3);
         }
         cast::<[f64x4; 2], [f64; LANES]>(u)
@@ -295,21 +304,8 @@ mod x86 {
     fn block_v4(simd: V4, st: &mut [u64x8; 4]) -> [f64; LANES] {
         let one = simd.splat_u64x8(ONE_BITS);
         let onef = simd.splat_f64s(1.0);
-        let [s0, s1, s2, s3] = *st;
-        let x = simd.add_u64s(s0, s3);
-        let bits = simd.or_u64s(simd.shr_const_u64x8::<12>(x), one);
-        let u: f64x8 = simd.sub_f64s(simd.transmute_f64s_u64s(bits), onef);
-        let t = simd.shl_const_u64x8::<17>(s1);
-        let s2 = simd.xor_u64s(s2, s0);
-        let s3 = simd.xor_u64s(s3, s1);
-        let s1 = simd.xor_u64s(s1, s2);
-        let s0 = simd.xor_u64s(s0, s3);
-        let s2 = simd.xor_u64s(s2, t);
-        let s3 = simd.or_u64s(
-            simd.shl_const_u64x8::<45>(s3),
-            simd.shr_const_u64x8::<19>(s3),
-        );
-        *st = [s0, s1, s2, s3];
+        let (u, next): (f64x8, _) = step!(simd, *st, one, onef, shl_const_u64x8, shr_const_u64x8);
+        *st = next;
         cast::<f64x8, [f64; LANES]>(u)
     }
 }
