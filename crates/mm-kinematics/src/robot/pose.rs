@@ -28,6 +28,21 @@ pub struct PoseJacobian<const N: usize> {
     pub base_columns: usize,
 }
 
+/// A tip position and tip directions in the mounted arm's frame, in the world: one sin_cos of
+/// the heading for both, the position through `forward`'s own formula (so it agrees with it
+/// bit for bit).
+#[inline(always)]
+fn to_world<const N: usize, const K: usize>(
+    state: &RobotState<N>,
+    (p, d): (Vector3<f64>, [Vector3<f64>; K]),
+) -> (Vector3<f64>, [Vector3<f64>; K]) {
+    let sc = sin_cos(state.cart.psi);
+    (
+        planar_to_world(state.cart, sc, p),
+        d.map(heading_rotation(sc)),
+    )
+}
+
 impl<const N: usize> MobileManipulator<N> {
     /// World tip position (equal to [`forward`](Self::forward), bit for bit) and the `K`
     /// tip-frame directions `dirs` in the world frame (see
@@ -38,14 +53,7 @@ impl<const N: usize> MobileManipulator<N> {
         state: &RobotState<N>,
         dirs: &[Vector3<f64>; K],
     ) -> (Vector3<f64>, [Vector3<f64>; K]) {
-        let (p, d) = self.mounted.tip_position_directions(&state.q, dirs);
-        // One sin_cos of the heading for both; the position goes through `forward`'s own
-        // formula, so it agrees with it bit for bit.
-        let sc = sin_cos(state.cart.psi);
-        (
-            planar_to_world(state.cart, sc, p),
-            d.map(heading_rotation(sc)),
-        )
+        to_world(state, self.mounted.tip_position_directions(&state.q, dirs))
     }
 
     /// World tip position and rotation R(Θ), from the tip's x and y axes (z = x × y), in one
@@ -53,12 +61,10 @@ impl<const N: usize> MobileManipulator<N> {
     /// [`forward`](Self::forward)'s, bit for bit.
     #[inline]
     pub fn forward_rotation(&self, state: &RobotState<N>) -> (Vector3<f64>, Rotation3<f64>) {
-        let (p, d) = self.mounted.tip_position_xy_axes(&state.q);
-        let sc = sin_cos(state.cart.psi);
-        let [x, y] = d.map(heading_rotation(sc));
+        let (p, [x, y]) = to_world(state, self.mounted.tip_position_xy_axes(&state.q));
         let z = x.cross(&y);
         (
-            planar_to_world(state.cart, sc, p),
+            p,
             Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
         )
     }
