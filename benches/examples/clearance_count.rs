@@ -9,7 +9,8 @@
 //! ```
 //!
 //! and read the `summary:` lines (or `callgrind_annotate`); modes: `fk`, `poses`,
-//! `clearance`, `at_least`.
+//! `clearance`, `at_least`, and `placed` / `placed_at_least`: the same two queries on link
+//! poses computed before the calls (the distance phase alone).
 
 use std::hint::black_box;
 
@@ -27,6 +28,7 @@ fn main() {
     let model = iiwa14_collision_model::<8>();
     let obstacles = eight_obstacles();
     let states = scene_states(&robot, RING, 7);
+    let placed: Vec<_> = states.iter().map(|s| robot.link_poses(s)).collect();
     let mut acc = 0.0;
     for i in 0..calls {
         let s = black_box(&states[i & (RING - 1)]);
@@ -44,6 +46,17 @@ fn main() {
                         .unwrap_or(false),
                 ))
             }
+            "placed" => clearance(&model, black_box(&placed[i & (RING - 1)]), &obstacles)
+                .map_or(0.0, |c| c.distance),
+            "placed_at_least" => f64::from(u8::from(
+                clearance_at_least(
+                    &model,
+                    black_box(&placed[i & (RING - 1)]),
+                    black_box(&obstacles),
+                    0.05,
+                )
+                .unwrap_or(false),
+            )),
             other => panic!("unknown mode {other}"),
         };
     }
