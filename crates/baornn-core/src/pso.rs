@@ -51,6 +51,10 @@
 //! `Moves::run`). A fill's last, partial block drops its unused lanes.
 //!
 //! The swarm lives in fixed-size arrays: `S` is the capacity, the swarm size a parameter ≤ S.
+//!
+//! Layout: this file holds the parameters, the solver and its tick; `neighbourhood` the sort
+//! by personal best and the rank draws; `swarm` the structure-of-arrays rows and the moves
+//! over them; `stream` the vectorised uniforms.
 
 use core::time::Duration;
 
