@@ -448,24 +448,10 @@ fn values_of_rows_equal_single_values_bit_for_bit() {
     let robot = iiwa14::<7>();
     let target = Target::new(Vector3::new(0.9, 0.1, 0.8), Some(*tool_down().matrix())).unwrap();
     let from = robot.home();
-    let mut seed = 7u64;
-    let mut uniform = move || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = rng(7);
     let pose = TaskObjective::<7>::pose();
     for n in [1, 2, 3, 5, 8, 13, 64, 65, 100, 150] {
-        let states: Vec<RobotState<7>> = (0..n)
-            .map(|_| {
-                let mut s = RobotState::<7>::default();
-                for i in 0..10 {
-                    s.set(i, 6.0 * uniform() - 3.0);
-                }
-                s
-            })
-            .collect();
+        let states: Vec<RobotState<7>> = (0..n).map(|_| random_state(&mut rng, &robot)).collect();
         let entry = |i: usize| -> Vec<f64> { states.iter().map(|s| s.get(i)).collect() };
         let (x, y, psi) = (entry(0), entry(1), entry(2));
         let q: Vec<Vec<f64>> = (0..7).map(|j| entry(3 + j)).collect();
