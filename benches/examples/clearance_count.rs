@@ -46,8 +46,12 @@ fn main() {
                         .unwrap_or(false),
                 ))
             }
-            "placed" => clearance(&model, black_box(&placed[i & (RING - 1)]), &obstacles)
-                .map_or(0.0, |c| c.distance),
+            "placed" => clearance(
+                &model,
+                black_box(&placed[i & (RING - 1)]),
+                black_box(&obstacles),
+            )
+            .map_or(0.0, |c| c.distance),
             "placed_at_least" => f64::from(u8::from(
                 clearance_at_least(
                     &model,
