@@ -107,6 +107,38 @@ fn the_baseline_is_always_there_and_detect_picks_an_available_width() {
     }
 }
 
+/// States copied entry by entry into rows of their own, the first `joints` joint rows filled
+/// and the rest left empty.
+struct OwnedRows {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    psi: Vec<f64>,
+    q: Vec<Vec<f64>>,
+}
+
+impl OwnedRows {
+    fn of(states: &[RobotState<CAP>], joints: usize) -> Self {
+        let entry = |i: usize| -> Vec<f64> { states.iter().map(|s| s.get(i)).collect() };
+        OwnedRows {
+            x: entry(0),
+            y: entry(1),
+            psi: entry(2),
+            q: (0..CAP)
+                .map(|j| if j < joints { entry(3 + j) } else { Vec::new() })
+                .collect(),
+        }
+    }
+
+    fn rows(&self) -> StateRows<'_, CAP> {
+        StateRows {
+            x: &self.x,
+            y: &self.y,
+            psi: &self.psi,
+            q: core::array::from_fn(|j| &self.q[j][..]),
+        }
+    }
+}
+
 /// Tips of states held entry by entry ([`MobileManipulator::forward_rows_at`]), back as
 /// vectors; rows past `dof` are left empty, as a caller with a smaller arm may leave them.
 fn forward_rows(
@@ -114,18 +146,8 @@ fn forward_rows(
     width: Width,
     states: &[RobotState<CAP>],
 ) -> Vec<Vector3<f64>> {
-    let dof = robot.dof();
-    let entry = |i: usize| -> Vec<f64> { states.iter().map(|s| s.get(i)).collect() };
-    let (x, y, psi) = (entry(0), entry(1), entry(2));
-    let q: Vec<Vec<f64>> = (0..CAP)
-        .map(|j| if j < dof { entry(3 + j) } else { Vec::new() })
-        .collect();
-    let rows = StateRows {
-        x: &x,
-        y: &y,
-        psi: &psi,
-        q: core::array::from_fn(|j| &q[j][..]),
-    };
+    let owned = OwnedRows::of(states, robot.dof());
+    let rows = owned.rows();
     let n = states.len();
     let (mut tx, mut ty, mut tz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let out = TipRows {
@@ -222,19 +244,12 @@ fn row_blocks_in_pairs_equal_single_states_bit_for_bit() {
         let robot = random_robot(&mut rng, dof);
         let len = rng.random_range(1..=41usize);
         let states: Vec<RobotState<CAP>> = (0..len).map(|_| random_state(&mut rng, dof)).collect();
-        let entry = |i: usize| -> Vec<f64> { states.iter().map(|s| s.get(i)).collect() };
-        let (x, y, psi) = (entry(0), entry(1), entry(2));
-        let q: Vec<Vec<f64>> = (0..CAP).map(|j| entry(3 + j)).collect();
+        let owned = OwnedRows::of(&states, CAP);
         for w in widths().filter(|&w| w != Width::Baseline) {
             let (mut tx, mut ty, mut tz) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
             let job = Pairs {
                 robot: &robot,
-                states: StateRows {
-                    x: &x,
-                    y: &y,
-                    psi: &psi,
-                    q: core::array::from_fn(|j| &q[j][..]),
-                },
+                states: owned.rows(),
                 out: TipRows {
                     x: &mut tx,
                     y: &mut ty,
