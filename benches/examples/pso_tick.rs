@@ -12,7 +12,6 @@ mod argmin_tick;
 
 use argmin_tick::BenchTick;
 use baornn_benches::setup::SEED;
-use baornn_core::prelude::*;
 
 fn main() {
     let ticks: usize = std::env::args()
@@ -20,15 +19,13 @@ fn main() {
         .map(|a| a.parse().expect("the number of ticks"))
         .unwrap_or(20);
     let tick = BenchTick::new();
-    let (problem, current) = (&tick.problem, &tick.current);
-    let target = Target::from(tick.target);
     let mut ours = tick.ours(SEED);
     let mut digest = 0u64;
     let mut last = None;
     for _ in 0..ticks {
-        let out = ours.tick(problem, current, &target).unwrap();
+        let out = tick.ours_tick(&mut ours);
         digest = digest.rotate_left(7) ^ out.objective.to_bits();
-        for i in 0..problem.dim() {
+        for i in 0..tick.problem.dim() {
             digest = digest.rotate_left(7) ^ out.state.get(i).to_bits();
         }
         last = Some(out);
