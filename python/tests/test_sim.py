@@ -175,7 +175,7 @@ def test_closed_loop_meets_the_must_show(circle_runs, solver):
     pytest.param("pillar", "dls", marks=_NOT_YET),
     pytest.param("pillar", "baornn", marks=_NOT_YET),
     ("floor", "dls"),
-    pytest.param("floor", "baornn", marks=_NOT_YET),
+    ("floor", "baornn"),
 ])
 def test_no_robot_obstacle_contacts(scenario, solver):
     from baornn.scenarios import scenarios
@@ -223,14 +223,21 @@ def test_velocity_servos_follow_their_commands():
 
 
 def test_the_cart_rolls_where_its_wheels_say():
-    # Both wheels at 5 rad/s on r = 0.1 m for 1 s: 0.5 m ahead, level, no slip.
+    # Both wheels ramped at 20 rad/s^2 to 5 rad/s (0.25 s), then held for 0.75 s, on
+    # r = 0.1 m: 0.44 m ahead, level, no slip. A step to 5 rad/s instead saturates the wheel
+    # motors, and the wheels skid (0.46 m of the 0.5 m, 1.3 mm sideways).
     robot = baornn.iiwa14()
     plant = sim.Plant(robot)
-    tick = plant.hold([5.0, 5.0], np.zeros(7), 1.0)
+    tilt = ratio = 0.0
+    for k in range(1, 26):
+        tick = plant.hold([0.2 * k, 0.2 * k], np.zeros(7), 0.01)
+        tilt, ratio = max(tilt, tick.tilt), max(ratio, tick.torque_ratio.max())
+    tick = plant.hold([5.0, 5.0], np.zeros(7), 0.75)
     x, y = plant.state()[:2]
-    assert tick.tilt < np.radians(0.5) and tick.torque_ratio.max() < 1
-    # The servo needs a few tens of ms to spin up the 105 kg robot.
-    assert 0.45 < x < 0.5 and abs(y) < 1e-3
+    expected = 0.1 * (0.01 * 0.2 * sum(range(1, 26)) + 5.0 * 0.75)
+    assert max(tilt, tick.tilt) < np.radians(0.5) and max(ratio, tick.torque_ratio.max()) < 1
+    # Within 1 cm: the servos lag their command by a few ms, the tyres sink a little.
+    assert abs(x - expected) < 0.01 and abs(y) < 1e-3, (x, y, expected)
 
 
 def test_run_rejects_bad_input():
@@ -267,8 +274,6 @@ def test_simulate_command_writes_figures_and_table(tmp_path):
     assert data["rows"][0]["ticks"] == 30
 
 
-@pytest.mark.xfail(strict=True, reason="issue 21 item 4: the DLS under acceleration limits "
-                   "is not fixed yet")
 def test_dls_under_acceleration_limits_tracks_without_stalling():
     run = sim.run(baornn.iiwa14(), baornn.paper_trajectories()["circle"], 5.0, solver="dls",
                   joint_acceleration=10.0, wheel_acceleration=20.0)

@@ -269,8 +269,9 @@ struct Step<const N: usize> {
 }
 
 /// Steps 2 and 4 of the module docs: the damped least-squares step with its active set, and
-/// the null-space posture step (zero without a posture task). Returns both, or `None` when
-/// the system cannot be factored.
+/// the null-space posture step (zero without a posture task). Returns both, and when
+/// saturation fixed a variable the free step before it did (see [`PLAIN_BACKOFFS`]), or
+/// `None` when the system cannot be factored.
 fn dls_step<const R: usize, const N: usize, F: Solve<R>>(
     setup: &StepSetup<'_, N>,
     cols: &TaskColumns<R, N>,
@@ -278,7 +279,7 @@ fn dls_step<const R: usize, const N: usize, F: Solve<R>>(
     command_now: [f64; 3],
     damped_factor: fn(&DlsParams, &SMatrix<f64, R, R>) -> Option<F>,
     damper: &[DamperRow<N>],
-) -> Option<(Step<N>, Step<N>)> {
+) -> Option<(Step<N>, Step<N>, Option<Step<N>>)> {
     let (p, m, ts, lim, nb) = (setup.params, setup.m, setup.ts, setup.lim, cols.nb);
     let (lower, upper, wm) = (setup.lower, setup.upper, setup.base_metric);
     // Active set: a variable on a bound whose step points outward is dropped and the
@@ -288,6 +289,7 @@ fn dls_step<const R: usize, const N: usize, F: Solve<R>>(
     let mut step = [0.0; N];
     let mut base_step = [0.0; 3];
     let mut factor = None;
+    let mut plain = None;
     // With saturation, a frozen variable keeps the step it was saturated at (zero for one
     // dropped on its bound) and the free ones solve for what is left of the error.
     let mut error = cols.error;
@@ -352,6 +354,10 @@ fn dls_step<const R: usize, const N: usize, F: Solve<R>>(
         }
         factor = Some(chol);
         if !changed && setup.saturate {
+            let free = Step {
+                joints: step,
+                base: base_step,
+            };
             changed = saturate_tightest(
                 setup,
                 cols,
@@ -361,6 +367,9 @@ fn dls_step<const R: usize, const N: usize, F: Solve<R>>(
                 (&mut step, &mut base_step),
                 &mut error,
             );
+            if changed && plain.is_none() {
+                plain = Some(free);
+            }
         }
         if !changed {
             break;
@@ -434,8 +443,19 @@ fn dls_step<const R: usize, const N: usize, F: Solve<R>>(
         joints: step,
         base: base_step,
     };
-    Some((primary, secondary))
+    Some((primary, secondary, plain))
 }
+
+/// How many times the free step is halved when the saturated one does not improve.
+///
+/// Why: saturation fixes variables on the bounds of a box only a·Ts² wide, so the step it
+/// builds is not a descent direction of the error any more. Near a singularity (the elbow
+/// stretched, its column almost zero) every variable ends on a bound, the stopping state of
+/// that step is worse than standing still, and the tick returns Θ_k: the robot stood at rest
+/// while the target ran away (the rectangle under 30 rad/s² limits, 0.8 m). The free step
+/// J^T(J·J^T + μ²I)⁻¹e is a descent direction, so one of its scaled versions improves
+/// wherever the error has a gradient.
+pub const PLAIN_BACKOFFS: u32 = 4;
 
 /// Saturation in the null space (the clamping loop of SNS, Flacco, De Luca and Khatib,
 /// "Control of Redundant Robots Under Hard Joint Constraints", 2015, without its task
@@ -745,7 +765,7 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                 )
             };
             evaluations += 1;
-            let Some((primary, secondary)) = step else {
+            let Some((primary, secondary, plain)) = step else {
                 break;
             };
 
@@ -754,14 +774,15 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
             // direction, and a far target then stalls. The posture step is scaled on its
             // own into what room is left, so it never shortens the primary step.
             let alpha = box_scale(&setup, &candidate.q, command_now, &primary);
-            let propose = |scale: f64| {
-                let mut proposal = candidate;
+            let from = candidate;
+            let propose_step = |primary: &Step<N>, alpha: f64, scale: f64, null_space: bool| {
+                let mut proposal = from;
                 for (q, dq) in proposal.q[..m].iter_mut().zip(&primary.joints[..m]) {
                     *q += scale * alpha * dq;
                 }
                 let mut next: [f64; 3] =
                     core::array::from_fn(|w| command_now[w] + scale * alpha * primary.base[w]);
-                if setup.posture.is_some() || setup.avoid.is_some() {
+                if null_space && (setup.posture.is_some() || setup.avoid.is_some()) {
                     let beta = scale * box_scale(&setup, &proposal.q, next, &secondary);
                     for (q, dq) in proposal.q[..m].iter_mut().zip(&secondary.joints[..m]) {
                         *q += beta * dq;
@@ -775,6 +796,7 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                 let projected = set.project(&mut proposal);
                 (proposal, projected)
             };
+            let propose = |scale: f64| propose_step(&primary, alpha, scale, true);
             let (mut proposal, mut projected) = propose(1.0);
             if set.has_clearance() && !set.admissible(&proposal) {
                 let mut scale = 1.0;
@@ -793,13 +815,34 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
             }
             command = projected.values().0;
             candidate = proposal;
-            let g = objective.task_value(robot, target, current, &stopping(&candidate));
+            let mut chosen = projected;
+            let mut g = objective.task_value(robot, target, current, &stopping(&candidate));
             evaluations += 1;
             iterations += 1;
+            if let (true, Some(plain)) = (g >= g_best, plain) {
+                let alpha = box_scale(&setup, &from.q, command_now, &plain);
+                let mut scale = 1.0;
+                for _ in 0..PLAIN_BACKOFFS {
+                    let (proposal, projected) = propose_step(&plain, alpha, scale, false);
+                    scale *= 0.5;
+                    if set.has_clearance() && !set.admissible(&proposal) {
+                        continue;
+                    }
+                    let value = objective.task_value(robot, target, current, &stopping(&proposal));
+                    evaluations += 1;
+                    if value < g {
+                        (candidate, command, g) = (proposal, projected.values().0, value);
+                        chosen = projected;
+                        if value < g_best {
+                            break;
+                        }
+                    }
+                }
+            }
             if g < g_best {
                 g_best = g;
                 best = candidate;
-                best_command = projected;
+                best_command = chosen;
             }
         }
         let search = SearchStats {

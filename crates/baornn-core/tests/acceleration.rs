@@ -8,7 +8,7 @@ use baornn_core::prelude::*;
 use baornn_core::{ClearanceConstraint, FeasibleSet};
 use common::*;
 use mm_kinematics::collision::iiwa14_collision_model;
-use mm_kinematics::{Base, BaseCommand, BodyVelocity, WheelSpeeds};
+use mm_kinematics::{Base, BaseCommand, BodyVelocity, CartPose, WheelSpeeds};
 use nalgebra::Vector3;
 use rand::RngExt;
 
@@ -554,4 +554,31 @@ fn dls_tracks_the_circle_under_acceleration_limits() {
     let settled = summary.metrics.settled.mean_objective;
     println!("settled mean {:.3} mm", settled * 1e3);
     assert!(settled <= 5e-3, "settled mean {settled} m");
+}
+
+/// At rest with the elbow almost stretched (joint 4 at −0.006 rad) and the target 47 mm
+/// behind the tip, under 30 rad/s² limits: the saturated step puts every variable on a bound
+/// of the narrow box, and its stopping state is worse than standing still. DLS used to return
+/// Θ_k there, tick after tick, while the rectangle's target ran away (0.8 m); the free step,
+/// halved as needed, moves it (see `PLAIN_BACKOFFS`).
+#[test]
+fn dls_leaves_rest_next_to_a_singularity_under_acceleration_limits() {
+    let problem = TrackingProblem::new(iiwa14::<7>(), 0.01)
+        .unwrap()
+        .with_acceleration_limits(AccelerationLimits::uniform(30.0, 30.0).unwrap())
+        .unwrap();
+    let mut state = problem.robot().home();
+    state.cart = CartPose {
+        x: 0.656,
+        y: -0.133,
+        psi: -0.49,
+    };
+    state.q[..7].copy_from_slice(&[1.117, 1.315, 0.121, -0.006, 0.161, -0.029, 0.0]);
+    let target = Target::position(Vector3::new(1.3504, 0.4, 1.0));
+    let before = (target.position - problem.robot().forward(&state)).norm();
+    let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
+    let out = dls.tick(&problem, &state, &target).unwrap();
+    let after = (target.position - problem.robot().forward(&out.state)).norm();
+    println!("error {:.2} mm -> {:.2} mm", before * 1e3, after * 1e3);
+    assert!(after < before - 1e-5, "{before} -> {after}");
 }

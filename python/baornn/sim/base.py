@@ -37,7 +37,8 @@ class Chassis:
     along and across the heading (width None: the track 2R less a wheel width and 2 cm).
     bottom, top: heights of the box's faces (top None: the arm mount's height, at most
     0.5 m, at least bottom + 0.1). wheel_mass, wheel_width: each driven wheel.
-    wheel_torque: the motor torque limit of each wheel. wheel_gain: its velocity servo gain.
+    wheel_torque: the motor torque limit of each wheel. wheel_gain: its velocity servo gain (80 N m s/rad:
+    a time constant of about 7 ms on the loaded cart).
     friction: wheel-ground sliding friction coefficient. caster_radius and caster_offset:
     the casters, ahead of and behind the axle centre by caster_offset. base_gain,
     base_force, base_torque: the omnidirectional base's velocity servos (N s/m, N, N m).
@@ -51,7 +52,7 @@ class Chassis:
     wheel_mass: float = 2.0
     wheel_width: float = 0.05
     wheel_torque: float = 40.0
-    wheel_gain: float = 20.0
+    wheel_gain: float = 80.0
     friction: float = 1.0
     caster_radius: float = 0.05
     caster_offset: float = 0.28

@@ -34,9 +34,14 @@ ARM_MODES = ("velocity", "servo")
 class Servo:
     """Arm servo tuning: `velocity_bandwidth` (rad/s) of the velocity loop; `bandwidth`
     (rad/s) and `damping_ratio` of the position loop in the "servo" arm mode;
-    `default_effort` (N m or N) for joints whose URDF gives no effort limit."""
+    `default_effort` (N m or N) for joints whose URDF gives no effort limit.
 
-    velocity_bandwidth: float = 100.0
+    300 rad/s (48 Hz, a time constant of a third of the 10 ms control tick) is the velocity
+    loop of an industrial drive; at 100 rad/s the servo's lag alone is a tick's worth of
+    motion, and a controller closing its loop on the measured state at 100 Hz rings
+    against it (the DLS tracked the paper circle at 31 mm so, at 2.3 mm with 300 rad/s)."""
+
+    velocity_bandwidth: float = 300.0
     bandwidth: float = 2 * np.pi * 10.0
     damping_ratio: float = 1.0
     default_effort: float = 200.0
