@@ -53,14 +53,16 @@ def test_bad_target_changes_nothing(robot, target, solver, bad, exc, name):
 
 
 def test_other_dtypes_are_converted(robot, target):
-    a = _fresh(robot).step(target).state
-    b = _fresh(robot).step(target.astype(np.float32).astype(np.float64)).state
+    # A float32 array is the float64 array of the same values.
+    exact = target.astype(np.float32)
+    a = _fresh(robot).step(exact.astype(np.float64)).state
+    b = _fresh(robot).step(exact).state
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(_fresh(robot).step([1, 0, 1]).state, _fresh(robot).step(np.array([1.0, 0, 1])).state)
     np.testing.assert_array_equal(_fresh(robot).step(np.array([1, 0, 1])).state, _fresh(robot).step([1.0, 0.0, 1.0]).state)
     # A strided view is read correctly.
     wide = np.zeros(6)
-    wide[::2] = target
+    wide[::2] = exact
     np.testing.assert_array_equal(_fresh(robot).step(wide[::2]).state, a)
 
 
