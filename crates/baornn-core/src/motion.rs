@@ -25,9 +25,12 @@
 //! Each tick starts from the state nearest to standing still that the limits allow,
 //! S = P_Ω(Θ_k) ([`FeasibleSet::start`](crate::FeasibleSet::start)): Θ_k itself when the
 //! robot may stop within the tick, braking as hard as allowed otherwise. With a clearance
-//! constraint the tick's threshold is min(margin, clearance(Θ_k), clearance(S)): when the
-//! robot cannot stop in one tick the acceleration limit wins and the tick may approach an
-//! obstacle as far as braking hardest does, no further.
+//! constraint a state is admissible when it and the state braking hardest from it ends at
+//! ([`TrackingProblem::stopping_state`](crate::TrackingProblem::stopping_state)) keep the
+//! tick's threshold min(margin, clearance(Θ_k), clearance(S), clearance(stop of S)), so
+//! the robot keeps a way to stop clear of every obstacle (a viability rule; the path
+//! between the two states is not tested, so the margin holds to within what braking
+//! sweeps between them).
 
 use mm_kinematics::BaseCommand;
 

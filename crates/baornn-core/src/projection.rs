@@ -161,8 +161,14 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
                     .map(|now| now.distance)
             };
             let threshold = distance(from).map(|now| c.margin().min(now));
+            // With acceleration limits S and where braking from S ends bound it too, so that
+            // S stays admissible under the stopping-state rule of `admissible`.
             let threshold = if set.accelerated && set.start != *from {
-                threshold.zip(distance(&set.start)).map(|(t, s)| t.min(s))
+                let stop = problem.stopping_state(from, &set.start);
+                threshold
+                    .zip(distance(&set.start))
+                    .zip(distance(&stop))
+                    .map(|((t, s), b)| t.min(s).min(b))
             } else {
                 threshold
             };
@@ -198,14 +204,32 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
     }
 
     /// Whether `state` keeps the tick's clearance threshold (always true without a clearance
-    /// constraint). Only the clearance is tested: P_Ω takes care of the rest.
+    /// constraint), and with acceleration limits so does the state braking hardest from it
+    /// ends at ([`TrackingProblem::stopping_state`]). Only the clearance is tested: P_Ω takes
+    /// care of the rest.
+    ///
+    /// Why the stopping state: under acceleration limits a robot that reaches the threshold
+    /// at speed cannot stop there, and a rule that tests the next state alone let it run
+    /// 0.12 m into a table (TIAGo, DLS at 40 rad/s²). A state whose stopping state is clear
+    /// keeps a way to stop clear: braking from it ends at the same place.
     #[inline]
     pub fn admissible(&self, state: &RobotState<N>) -> bool {
         let (Some(threshold), Some(c)) = (self.threshold, self.problem.clearance()) else {
             return true;
         };
-        let poses = self.problem.robot().link_poses(state);
-        clearance_at_least(c.model(), &poses, c.obstacles().as_slice(), threshold).unwrap_or(false)
+        let clear = |state: &RobotState<N>| {
+            let poses = self.problem.robot().link_poses(state);
+            clearance_at_least(c.model(), &poses, c.obstacles().as_slice(), threshold)
+                .unwrap_or(false)
+        };
+        if !clear(state) {
+            return false;
+        }
+        if !self.accelerated {
+            return true;
+        }
+        let stop = self.problem.stopping_state(&self.from, state);
+        stop == *state || clear(&stop)
     }
 
     /// The state Θ_k the tick starts from.
