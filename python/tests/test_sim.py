@@ -167,12 +167,12 @@ def test_closed_loop_meets_the_must_show(circle_runs, solver):
     assert not failures, f"{solver}: " + "; ".join(failures)
 
 
-# Seen with the controller of main at 1d34dfa: the DLS drives the chassis into the pillar
-# (the controller's collision model has no cart body), BAORNN touches the pillar with links
-# 6 and 7 and the floor with link 7 (131 physics steps) despite its clearance constraint
-# (margin 5 cm).
+# `run` gives the controller the obstacles and the chassis (two capsules): the DLS keeps
+# every link and the chassis off the pillar (reported clearance >= 6.2 cm at the measured
+# states). BAORNN still touches the pillar with link 7 (121 physics steps, the measured state
+# 1.8 cm inside): its commands jump, and the measured arm leaves the commanded state.
 @pytest.mark.parametrize("scenario,solver", [
-    pytest.param("pillar", "dls", marks=_NOT_YET),
+    ("pillar", "dls"),
     pytest.param("pillar", "baornn", marks=_NOT_YET),
     ("floor", "dls"),
     ("floor", "baornn"),

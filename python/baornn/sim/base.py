@@ -85,13 +85,47 @@ def _box_inertia(mass, size):
     return [mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12]
 
 
+def chassis_box(robot, chassis: Chassis):
+    """The chassis box of `robot`'s base kind in the base frame: (centre, half extents), or
+    None for a fixed base (nothing simulated under the arm)."""
+    kind = robot.base_kind
+    if kind == "fixed":
+        return None
+    top = chassis.top
+    if top is None:
+        top = min(max(float(robot.mount[2, 3]), chassis.bottom + 0.1), 0.5)
+    height = (top + chassis.bottom) / 2
+    if kind == "omni":
+        half = [chassis.length / 2, (chassis.width or 0.5) / 2, (top - chassis.bottom) / 2]
+        return [0.0, 0.0, height], half
+    cart = robot.cart
+    width = chassis.width if chassis.width is not None else 2 * cart.R - chassis.wheel_width - 0.02
+    if width <= 0:
+        raise ValueError(f"chassis width: the cart's track 2R = {2 * cart.R} m leaves no room "
+                         "between the wheels; give Chassis(width=...)")
+    return [-cart.d, 0.0, height], [chassis.length / 2, width / 2, (top - chassis.bottom) / 2]
+
+
+def chassis_shapes(robot, chassis: Chassis) -> list:
+    """Two capsules along the heading that hold the chassis box (each covers one half of its
+    width, whole length and height), in the base frame: what `run` adds to the controller's
+    collision model with obstacles, so that it keeps the chassis clear as well as the arm."""
+    box = chassis_box(robot, chassis)
+    if box is None:
+        return []
+    import baornn
+
+    (cx, cy, cz), (hx, hy, hz) = box
+    radius = math.hypot(hy / 2, hz)
+    return [baornn.Capsule([cx - hx, cy + side * hy / 2, cz], [cx + hx, cy + side * hy / 2, cz],
+                           radius) for side in (1.0, -1.0)]
+
+
 def add_base(spec, robot, chassis: Chassis, state) -> BaseParts:
     """Adds the base of `robot` (its kind) to `spec`'s world body, at `state`'s pose."""
     kind = robot.base_kind
     world = spec.worldbody
-    top = chassis.top
-    if top is None:
-        top = min(max(float(robot.mount[2, 3]), chassis.bottom + 0.1), 0.5)
+    box = chassis_box(robot, chassis)
     x, y, psi = (float(v) for v in state[:3])
     if kind == "fixed":
         body = world.add_body(name="baornn_base", pos=[x, y, 0.0],
@@ -103,26 +137,21 @@ def add_base(spec, robot, chassis: Chassis, state) -> BaseParts:
                                   ("base_y", mujoco.mjtJoint.mjJNT_SLIDE, [0, 1, 0]),
                                   ("base_yaw", mujoco.mjtJoint.mjJNT_HINGE, [0, 0, 1])):
             body.add_joint(name=name, type=jtype, axis=axis)
-        half = [chassis.length / 2, (chassis.width or 0.5) / 2, (top - chassis.bottom) / 2]
+        centre, half = box
         body.mass = chassis.mass
-        body.ipos = [0, 0, (top + chassis.bottom) / 2]
+        body.ipos = centre
         body.inertia = _box_inertia(chassis.mass, half)
         body.explicitinertial = True
         body.add_geom(name="chassis", type=mujoco.mjtGeom.mjGEOM_BOX, size=half,
-                      pos=[0, 0, (top + chassis.bottom) / 2], contype=HELD_BASE,
+                      pos=centre, contype=HELD_BASE,
                       conaffinity=hits(HELD_BASE), density=0, rgba=[0.3, 0.3, 0.35, 1])
         return BaseParts(kind, body, [], [], [], [], ["base_x", "base_y", "base_yaw"])
     cart = robot.cart
     r, R, d = cart.r, cart.R, cart.d
-    width = chassis.width if chassis.width is not None else 2 * R - chassis.wheel_width - 0.02
-    if width <= 0:
-        raise ValueError(f"chassis width: the cart's track 2R = {2 * R} m leaves no room "
-                         "between the wheels; give Chassis(width=...)")
     body = world.add_body(name="baornn_base", pos=[x, y, 0.0],
                           quat=[math.cos(psi / 2), 0, 0, math.sin(psi / 2)])
     body.add_freejoint(name="base_free")
-    half = [chassis.length / 2, width / 2, (top - chassis.bottom) / 2]
-    centre = [-d, 0, (top + chassis.bottom) / 2]
+    centre, half = box
     body.mass = chassis.mass
     body.ipos = centre
     body.inertia = _box_inertia(chassis.mass, half)

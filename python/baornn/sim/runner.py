@@ -12,6 +12,7 @@ import numpy as np
 
 import baornn
 
+from .base import chassis_shapes
 from .model import build
 from .plant import Plant
 from .result import SimRun
@@ -31,7 +32,8 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
     "servo" (position servos on the commanded motion, linear through each tick, with the
     velocity as feed-forward). physics_dt: the physics step; ts must be a whole number of
     them. obstacles (baornn shapes) go both into the simulation, as geoms, and to the
-    controller (with `clearance`, its margin). feed_velocity: pass the measured velocities
+    controller (with `clearance`, its margin); the controller's robot then carries the
+    simulated chassis too, as two capsules on its base frame (`chassis_shapes`). feed_velocity: pass the measured velocities
     as `velocity=` (default: the controller's last command, which the issue found stable).
     on_tick(k, plant, step_result): called after each tick with the `Plant`, e.g. to record.
     """
@@ -50,7 +52,13 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
     if sim_model is not None and (sim.arm_mode != arm_mode):
         raise ValueError(f"arm_mode: {arm_mode!r} differs from the model's {sim.arm_mode!r}")
     plant = Plant(robot, state0, sim_model=sim)
-    controller = baornn.Controller(robot, solver=solver, ts=ts, seed=seed, iterations=iterations,
+    if obstacles:
+        # The shapes go to the controller as well as into the simulation.
+        params = dict(params, obstacles=obstacles)
+        if clearance is not None:
+            params["clearance"] = clearance
+    controller = baornn.Controller(_with_chassis(robot, sim.chassis) if obstacles else robot,
+                                   solver=solver, ts=ts, seed=seed, iterations=iterations,
                                    preset=preset, state=state0, **params)
     n = int(round(duration / ts))
     m = robot.dof
@@ -136,6 +144,18 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
         solve_time=a("solve_time", ()), physics_dt=physics_dt, arm_mode=sim.arm_mode,
         base_kind=sim.base, error_message=error_message,
     )
+
+
+def _with_chassis(robot, chassis):
+    """`robot` with the simulated chassis on its base frame as collision shapes (see
+    `chassis_shapes`): the chassis is this simulation's, so the robot the user gave knows
+    nothing of it, and without it the controller drove the cart into the pillar."""
+    shapes = chassis_shapes(robot, chassis)
+    if not shapes:
+        return robot
+    frame = robot.frame_names[0]
+    own = [shape for link, shape in robot.collision_shapes if link == frame]
+    return robot.with_collision_shapes({frame: own + shapes})
 
 
 def _plain(params) -> dict:
