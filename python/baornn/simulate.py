@@ -75,6 +75,9 @@ def parser() -> argparse.ArgumentParser:
     add(p, "--urdf")
     add(p, "--tip")
     add(p, "--base")
+    p.add_argument("--chain-capsules", type=float, metavar="R", default=None,
+                   help="give the robot a capsule of radius R (m) along each segment of its "
+                   "chain, for a URDF whose links carry meshes only (with obstacles)")
     add(p, "--duration", default=20.0, help="seconds to simulate (default: {default})")
     add(p, "--ts")
     p.add_argument("--physics-dt", type=float, default=0.001,
@@ -185,6 +188,11 @@ def main(argv=None) -> int:
             p.error(f"--urdf: {e}")
     else:
         robot = baornn.iiwa14()
+    if args.chain_capsules is not None:
+        try:
+            robot = robot.with_chain_capsules(args.chain_capsules)
+        except (ValueError, TypeError) as e:
+            p.error(f"--chain-capsules: {e}")
     obstacles = []
     if args.path in SCENARIOS:
         from baornn.scenarios import scenarios

@@ -245,11 +245,13 @@ def test_physics_rows_beside_table_1(quick):
     assert "Physics rows" in proc.stdout
     data = json.loads((out / "physics.json").read_text())
     rows = data["rows"]
-    # --quick: the circle only, each solver at its defaults and at the paper preset.
+    # --quick: the circle only, each solver at its defaults, with acceleration limits and at
+    # the paper preset.
     assert [(r["trajectory"], r["solver"], r["setting"]) for r in rows] == [
-        ("circle", s, setting) for s in ("baornn", "pso", "dls") for setting in ("default", "paper")
+        ("circle", s, setting) for s in ("baornn", "pso", "dls")
+        for setting in ("default", "limited", "paper")
     ]
     for r in rows:
         assert r["ticks"] == 400 and r["completed"], r
         assert np.isfinite(r["settled_mean_g"]) and r["max_tilt_deg"] >= 0
-    assert (out / "physics.md").read_text().count("\n| circle ") == 6
+    assert (out / "physics.md").read_text().count("\n| circle ") == 9

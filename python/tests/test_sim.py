@@ -318,9 +318,14 @@ def test_simulate_command_takes_a_urdf_and_saves_a_recording(tmp_path, capsys):
     from baornn import simulate
 
     rrd = tmp_path / "tiago.rrd"
+    # TIAGo's arm links carry meshes only: with the pillar's obstacle the controller needs
+    # shapes for them, which --chain-capsules gives (without it: a usage error naming them).
     argv = ["--solver", "dls", "--path", "pillar", "--urdf", str(TIAGO), "--tip",
-            "arm_tool_link", "--duration", "0.2", "--out", str(tmp_path), "--no-figures",
-            "--save", str(rrd)]
+            "arm_tool_link", "--chain-capsules", "0.06", "--duration", "0.2", "--out",
+            str(tmp_path), "--no-figures", "--save", str(rrd)]
+    with pytest.raises(SystemExit) as e:
+        simulate.main([a for a in argv if a not in ("--chain-capsules", "0.06")])
+    assert e.value.code == 2 and "arm_1_link" in capsys.readouterr().err
     try:
         import rerun  # noqa: F401
     except ImportError:
