@@ -39,7 +39,12 @@
 
 pub mod base;
 pub mod batch;
-pub mod cart;
+/// The differential-drive cart (eq. 7 of the paper) and the planar pose every base shares,
+/// gathered under one path; they are defined in [`base`] with the other base kinds.
+pub mod cart {
+    pub use crate::base::diff_drive::{BodyRates, CartMount, DiffDriveCart, WheelSpeeds};
+    pub use crate::base::pose::{CartPose, CartVelocity};
+}
 pub mod chain;
 pub mod collision;
 pub mod error;

@@ -59,6 +59,17 @@ pub fn clamp_symmetric(x: f64, limit: f64) -> f64 {
     x.clamp(-limit, limit)
 }
 
+/// A limit as the clamps read it: a negative or NaN one (possible through the public fields
+/// of a base that was not validated) allows nothing.
+#[inline]
+pub(crate) fn limit_or_zero(v: f64) -> f64 {
+    if v >= 0.0 {
+        v
+    } else {
+        0.0
+    }
+}
+
 /// `x` clamped into `[lo, hi]` without [`f64::clamp`]'s panics: a NaN bound is no bound, and
 /// when `lo > hi` the result is `hi` (the upper bound wins). A NaN `x` stays NaN. Equal to
 /// `x.clamp(lo, hi)` whenever that does not panic.

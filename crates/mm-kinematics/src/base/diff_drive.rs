@@ -1,40 +1,12 @@
 //! The differential-drive cart: wheel speeds to motion (eq. 7 of the paper), its inverse, an
-//! exact one-tick integration and the nonholonomic constraint (eq. 8).
-//!
-//! The tracked reference point P lies a distance `d` ahead of the wheel-axle centre C along
-//! the heading ψ. With body speed `v = r(φ̇R + φ̇L)/2` and turn rate `ω = r(φ̇R − φ̇L)/(2R)`:
-//!
-//! ```text
-//! ẋ = v cos ψ − d ω sin ψ,   ẏ = v sin ψ + d ω cos ψ,   ψ̇ = ω          (eq. 7)
-//! h = ẋ sin ψ − ẏ cos ψ + d ψ̇ = 0                                    (eq. 8)
-//! ```
+//! exact one-tick integration, the nonholonomic constraint (eq. 8), and its projection of a
+//! proposed pose onto the arcs one tick drives.
 
 use nalgebra::Vector3;
 
+use super::pose::{CartPose, CartVelocity};
 use crate::error::{Field, ModelError};
-use crate::math::{sin_cos, sinc, sinc_and_sin_cos};
-
-/// Planar pose of the cart's reference point P: position (m) and heading ψ (rad, unwrapped).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CartPose {
-    /// x of P in the world, metres.
-    pub x: f64,
-    /// y of P in the world, metres.
-    pub y: f64,
-    /// Heading ψ, radians; not wrapped, so that it stays continuous along a run.
-    pub psi: f64,
-}
-
-/// Time derivative of a [`CartPose`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CartVelocity {
-    /// ẋ, m/s.
-    pub x: f64,
-    /// ẏ, m/s.
-    pub y: f64,
-    /// ψ̇, rad/s.
-    pub psi: f64,
-}
+use crate::math::{clamp_symmetric, clamp_unordered, sin_cos, sinc, sinc_and_sin_cos};
 
 /// Angular speeds of the two wheels, rad/s.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -65,6 +37,14 @@ pub struct CartMount {
 }
 
 /// A differential-drive cart with the parameters of the paper's eq. (7).
+///
+/// The tracked reference point P lies a distance `d` ahead of the wheel-axle centre C along
+/// the heading ψ. With body speed `v = r(φ̇R + φ̇L)/2` and turn rate `ω = r(φ̇R − φ̇L)/(2R)`:
+///
+/// ```text
+/// ẋ = v cos ψ − d ω sin ψ,   ẏ = v sin ψ + d ω cos ψ,   ψ̇ = ω          (eq. 7)
+/// h = ẋ sin ψ − ẏ cos ψ + d ψ̇ = 0                                    (eq. 8)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiffDriveCart {
     /// Wheel radius `r`, metres.
@@ -308,5 +288,177 @@ impl DiffDriveCart {
             pose.y + s * mx + c * my,
             self.mount_height + mz,
         )
+    }
+}
+
+impl DiffDriveCart {
+    /// P_Ω on the cart pose: the proposed increment (Δx, Δy, Δψ) is mapped to the nearest
+    /// body rates (v, ω) the cart can realise, by least squares at the current heading (the
+    /// forward component gives v·Ts; the lateral one, which only an offset d ≠ 0 can
+    /// produce, and Δψ share ω·Ts; one metre weighs as one radian); each wheel speed is then
+    /// clamped into ±φ̇_max and the pose integrated exactly.
+    #[inline]
+    pub fn project_step(
+        &self,
+        from: CartPose,
+        sc: (f64, f64),
+        proposal: CartPose,
+        ts: f64,
+    ) -> (CartPose, WheelSpeeds) {
+        let wheels = self.clamped_wheels(from, sc, proposal, ts);
+        let pose = self.integrate_rates_from(from, sc, self.body_rates(wheels), ts);
+        (pose, wheels)
+    }
+
+    /// The wheel speeds of [`project_step`](Self::project_step): least squares, then each
+    /// wheel clamped into ±φ̇_max (a negative or NaN φ̇_max, which
+    /// [`validated`](Self::validated) rejects, is taken as 0).
+    #[inline]
+    pub fn clamped_wheels(
+        &self,
+        from: CartPose,
+        (sin_psi, cos_psi): (f64, f64),
+        proposal: CartPose,
+        ts: f64,
+    ) -> WheelSpeeds {
+        let dx = proposal.x - from.x;
+        let dy = proposal.y - from.y;
+        let dpsi = proposal.psi - from.psi;
+        let forward = dx * cos_psi + dy * sin_psi;
+        let lateral = -dx * sin_psi + dy * cos_psi;
+        let d = self.offset;
+        let rates = BodyRates {
+            v: forward / ts,
+            omega: (d * lateral + dpsi) / ((1.0 + d * d) * ts),
+        };
+        let wanted = self.wheel_speeds(rates);
+        let lim = self.max_wheel_speed;
+        WheelSpeeds {
+            left: clamp_symmetric(wanted.left, lim),
+            right: clamp_symmetric(wanted.right, lim),
+        }
+    }
+}
+
+// What `Base` asks of a differential drive, one method per rule.
+impl DiffDriveCart {
+    /// The reach box of one tick (see [`Base::reach`](super::Base::reach)).
+    pub(super) fn reach(&self, ts: f64) -> [f64; 3] {
+        let v_max = self.max_speed();
+        let omega_max = v_max / self.half_track;
+        let planar = (v_max + self.offset.abs() * omega_max) * ts;
+        [planar, planar, omega_max * ts]
+    }
+
+    /// [`project_step`](Self::project_step) with the wheel speeds' change from `previous`
+    /// limited to `max_change` (already at least 0; see
+    /// [`Base::project_limited`](super::Base::project_limited)).
+    #[inline]
+    pub(super) fn project_limited_step(
+        &self,
+        from: CartPose,
+        sc: (f64, f64),
+        proposal: CartPose,
+        ts: f64,
+        previous: WheelSpeeds,
+        max_change: f64,
+    ) -> (CartPose, WheelSpeeds) {
+        let wanted = self.clamped_wheels(from, sc, proposal, ts);
+        let wheels = limit_wheel_change(wanted, previous, max_change, self.max_wheel_speed);
+        let pose = self.integrate_rates_from(from, sc, self.body_rates(wheels), ts);
+        (pose, wheels)
+    }
+
+    /// The terms of [`Base::reach_of_change`](super::Base::reach_of_change)'s bound: the
+    /// largest change of speed |Δv| (m/s) and of turn rate |Δω| (rad/s) wheel speeds within
+    /// `max_change` of the previous ones make, the top speed of P (m/s) and |d|.
+    pub(super) fn change_terms(&self, max_change: f64) -> (f64, f64, f64, f64) {
+        let r = self.wheel_radius;
+        let v_max = self.max_speed();
+        (
+            r * max_change,
+            r * max_change / self.half_track,
+            v_max + self.offset.abs() * v_max / self.half_track,
+            self.offset.abs(),
+        )
+    }
+
+    /// The tip Jacobian's two wheel columns (see
+    /// [`Base::jacobian_columns`](super::Base::jacobian_columns)): they move the tip only
+    /// the ways the cart can (h = 0 by construction).
+    pub(super) fn jacobian_columns(
+        &self,
+        pose: CartPose,
+        tip: &Vector3<f64>,
+        linear: &mut [Vector3<f64>; 3],
+        angular: &mut [Vector3<f64>; 3],
+    ) -> usize {
+        let (s, c) = sin_cos(pose.psi);
+        // The tip relative to the axle centre C, in the world plane.
+        let [cx, cy] = self.axle_centre(pose);
+        let per_v = Vector3::new(c, s, 0.0);
+        let per_omega = Vector3::new(-(tip.y - cy), tip.x - cx, 0.0);
+        let r = self.wheel_radius;
+        let k = r / (2.0 * self.half_track);
+        linear[0] = per_v * (0.5 * r) - per_omega * k;
+        linear[1] = per_v * (0.5 * r) + per_omega * k;
+        angular[0] = Vector3::new(0.0, 0.0, -k);
+        angular[1] = Vector3::new(0.0, 0.0, k);
+        2
+    }
+
+    /// Whether one tick carries the cart from `from` to `to` (see
+    /// [`Base::can_reach`](super::Base::can_reach)): no side slip, wheels within limits.
+    pub(super) fn can_step(&self, from: CartPose, to: CartPose, ts: f64, tol: f64) -> bool {
+        let w = self.wheel_speeds_between(from, to, ts);
+        let lim = self.max_wheel_speed * (1.0 + tol);
+        self.step_residual(from, to).abs() <= tol && w.left.abs() <= lim && w.right.abs() <= lim
+    }
+}
+
+/// The wheel speeds nearest `wanted` along its curvature whose change from `previous` keeps
+/// `max_change` (see [`Base::project_limited`]), within ±`limit`.
+fn limit_wheel_change(
+    wanted: WheelSpeeds,
+    previous: WheelSpeeds,
+    max_change: f64,
+    limit: f64,
+) -> WheelSpeeds {
+    let ok = |w: f64, p: f64| (w - p).abs() <= max_change;
+    if ok(wanted.left, previous.left) && ok(wanted.right, previous.right) {
+        return wanted;
+    }
+    // The s with |s·w − p| ≤ a for one wheel: an interval, empty when w = 0 and |p| > a.
+    let range = |w: f64, p: f64| -> (f64, f64) {
+        if w == 0.0 {
+            if p.abs() <= max_change {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            } else {
+                (f64::INFINITY, f64::NEG_INFINITY)
+            }
+        } else {
+            let (a, b) = ((p - max_change) / w, (p + max_change) / w);
+            (a.min(b), a.max(b))
+        }
+    };
+    let (l0, l1) = range(wanted.left, previous.left);
+    let (r0, r1) = range(wanted.right, previous.right);
+    let lo = l0.max(r0).max(0.0);
+    let hi = l1.min(r1).min(1.0);
+    // The final clamps only absorb rounding of the scaled speeds (and let the speed limit
+    // win over an overspeed `previous`).
+    // A NaN previous speed gives NaN bounds, which `clamp_unordered` ignores.
+    let around =
+        |w: f64, p: f64| clamp_symmetric(clamp_unordered(w, p - max_change, p + max_change), limit);
+    if lo <= hi {
+        WheelSpeeds {
+            left: around(hi * wanted.left, previous.left),
+            right: around(hi * wanted.right, previous.right),
+        }
+    } else {
+        WheelSpeeds {
+            left: around(wanted.left, previous.left),
+            right: around(wanted.right, previous.right),
+        }
     }
 }
