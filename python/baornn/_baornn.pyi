@@ -24,6 +24,7 @@ __all__ = [
     "Box",
     "Capsule",
     "Controller",
+    "Cylinder",
     "DiffDriveCart",
     "FixedBase",
     "HalfSpace",
@@ -298,6 +299,19 @@ class Capsule:
     def radius(self) -> float: ...
 
 @final
+class Cylinder:
+    """A solid cylinder with flat caps centred at `a` and `b` (distinct) and `radius` (m,
+    >= 0) about the axis between them (a post, a table leg)."""
+
+    def __new__(cls, a: _Vec3, b: _Vec3, radius: float) -> Cylinder: ...
+    @property
+    def a(self) -> tuple[float, float, float]: ...
+    @property
+    def b(self) -> tuple[float, float, float]: ...
+    @property
+    def radius(self) -> float: ...
+
+@final
 class Box:
     """A solid box: `center`, `half_extents` (each > 0) along its axes, `rotation` (3, 3)
     whose columns are the axes in the world (orthonormal within 1e-6; None: axis-aligned)."""
@@ -325,7 +339,7 @@ class HalfSpace:
     @property
     def offset(self) -> float: ...
 
-_Obstacle = Union[Sphere, Capsule, Box, HalfSpace]
+_Obstacle = Union[Sphere, Capsule, Box, Cylinder, HalfSpace]
 _Link = Union[int, Literal["cart", "tip"]]
 _ClearancePair = Union[tuple[Literal["obstacle"], int, int], tuple[Literal["self"], int, int]]
 

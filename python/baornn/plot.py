@@ -89,8 +89,8 @@ def _snapshot_indices(n, count):
 def motion_3d(run, snapshots=8, title=None, obstacles=None):
     """3-D motion: arm links (polylines through the joint frames) and cart footprints at
     `snapshots` evenly spaced ticks, the tip path, the reference path, and the obstacles
-    (`Sphere`, `Capsule`, `Box`, `HalfSpace` or their `Run.params` dicts; default: the
-    run's own, `run.params["obstacles"]`; `[]` draws none)."""
+    (`Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace` or their `Run.params` dicts;
+    default: the run's own, `run.params["obstacles"]`; `[]` draws none)."""
     if obstacles is None:
         obstacles = (getattr(run, "params", None) or {}).get("obstacles") or []
     shapes = [as_obstacle(o) for o in obstacles]
@@ -135,9 +135,10 @@ _OBSTACLE_COLOR = "tab:orange"
 
 
 def as_obstacle(o):
-    """An obstacle (`Sphere`, `Capsule`, `Box`, `HalfSpace`) as it is, or rebuilt from its
-    `Run.params["obstacles"]` dict."""
-    if isinstance(o, (baornn.Sphere, baornn.Capsule, baornn.Box, baornn.HalfSpace)):
+    """An obstacle (`Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace`) as it is, or rebuilt
+    from its `Run.params["obstacles"]` dict."""
+    if isinstance(o, (baornn.Sphere, baornn.Capsule, baornn.Box, baornn.Cylinder,
+                      baornn.HalfSpace)):
         return o
     kind = o["kind"]
     if kind == "sphere":
@@ -146,6 +147,8 @@ def as_obstacle(o):
         return baornn.Capsule(o["a"], o["b"], o["radius"])
     if kind == "box":
         return baornn.Box(o["center"], o["half_extents"], o["rotation"])
+    if kind == "cylinder":
+        return baornn.Cylinder(o["a"], o["b"], o["radius"])
     if kind == "half_space":
         return baornn.HalfSpace(o["normal"], o["offset"])
     raise ValueError(f"obstacles: unknown obstacle kind {kind!r}")
@@ -188,6 +191,20 @@ def _draw_obstacle(ax, shape):
             phi, s = np.meshgrid(np.linspace(0, 2 * np.pi, 24), [0.0, 1.0])
             ring = shape.radius * (np.cos(phi)[..., None] * u + np.sin(phi)[..., None] * w)
             pts = a + s[..., None] * axis + ring
+            ax.plot_surface(pts[..., 0], pts[..., 1], pts[..., 2], **style)
+    elif isinstance(shape, baornn.Cylinder):
+        a, b = np.array(shape.a), np.array(shape.b)
+        axis = b - a
+        u, w = _plane_basis(axis / np.linalg.norm(axis))
+        phi = np.linspace(0, 2 * np.pi, 24)
+        ring = np.cos(phi)[..., None] * u + np.sin(phi)[..., None] * w
+        # The side, then each cap as a disc.
+        s, _ = np.meshgrid([0.0, 1.0], phi, indexing="ij")
+        pts = a + s[..., None] * axis + shape.radius * ring
+        ax.plot_surface(pts[..., 0], pts[..., 1], pts[..., 2], **style)
+        for end in (a, b):
+            rho, _ = np.meshgrid([0.0, shape.radius], phi, indexing="ij")
+            pts = end + rho[..., None] * ring
             ax.plot_surface(pts[..., 0], pts[..., 1], pts[..., 2], **style)
     elif isinstance(shape, baornn.Box):
         from mpl_toolkits.mplot3d.art3d import Poly3DCollection

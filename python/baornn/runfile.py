@@ -123,7 +123,8 @@ def decode(value: Any) -> Any:
 
 
 def obstacle_dict(o) -> dict:
-    """An obstacle (`Sphere`, `Capsule`, `Box`, `HalfSpace` or already a dict) as the dict
+    """An obstacle (`Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace` or already a dict) as
+    the dict
     `Run.params["obstacles"]` holds, which `baornn.plot.as_obstacle` turns back."""
     import baornn
 
@@ -137,10 +138,12 @@ def obstacle_dict(o) -> dict:
     if isinstance(o, baornn.Box):
         return {"kind": "box", "center": f(o.center), "half_extents": f(o.half_extents),
                 "rotation": f(o.rotation)}
+    if isinstance(o, baornn.Cylinder):
+        return {"kind": "cylinder", "a": f(o.a), "b": f(o.b), "radius": float(o.radius)}
     if isinstance(o, baornn.HalfSpace):
         return {"kind": "half_space", "normal": f(o.normal), "offset": float(o.offset)}
     raise ValueError(f"obstacles: cannot save {o!r}: expected a Sphere, Capsule, Box, "
-                     "HalfSpace or its params dict")
+                     "Cylinder, HalfSpace or its params dict")
 
 
 # --- the saved run --------------------------------------------------------------------------

@@ -125,13 +125,14 @@ def _z_onto(axis):
 
 def _fields(obstacle):
     """An obstacle's fields as a dict: a baornn shape (`Sphere`, `Capsule`, `Box`,
-    `HalfSpace`) by its kind and properties, a dict (such as `Run.params["obstacles"]`
+    `Cylinder`, `HalfSpace`) by its kind and properties, a dict (such as `Run.params["obstacles"]`
     holds) as it is, any other object by the attributes it has."""
     import baornn
 
     kinds = {baornn.Sphere: ("sphere", ("center", "radius")),
              baornn.Capsule: ("capsule", ("a", "b", "radius")),
              baornn.Box: ("box", ("center", "half_extents", "rotation")),
+             baornn.Cylinder: ("cylinder", ("a", "b", "radius")),
              baornn.HalfSpace: ("half_space", ("normal", "offset"))}
     for cls, (kind, names) in kinds.items():
         if isinstance(obstacle, cls):
@@ -145,8 +146,9 @@ def _fields(obstacle):
 
 def _obstacle(rr, obstacle, index):
     """One obstacle as an archetype. Every baornn shape is drawn as what it is: `Sphere`
-    (a ball), `Capsule` (from `a` to `b`), `Box` (rotated by its `rotation`) and `HalfSpace`
-    (a 2·PLANE_HALF_SIZE square of its plane, centred at the point nearest the origin).
+    (a ball), `Capsule` (from `a` to `b`), `Box` (rotated by its `rotation`), `Cylinder`
+    (from `a` to `b`, flat caps) and `HalfSpace` (a 2·PLANE_HALF_SIZE square of its plane,
+    centred at the point nearest the origin).
     Dicts and other objects are read by their fields: those of the baornn shapes (the dicts
     of `Run.params["obstacles"]` among them), `start` + `end` for a capsule's ends, `size`
     for a box's full extents, `points` (a point cloud); an object with `to_rerun()` draws
@@ -162,6 +164,15 @@ def _obstacle(rr, obstacle, index):
     half = get("half_extents")
     if half is None and get("size") is not None:
         half = np.asarray(get("size"), float) / 2
+    if get("kind") == "cylinder":
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        axis, angle = _z_onto(b - a)
+        # Cylinders3D is centred on its translation, along +z: rotate z onto the axis.
+        return rr.Cylinders3D(lengths=[float(np.linalg.norm(b - a))], radii=[float(radius)],
+                              centers=[(a + b) / 2],
+                              rotation_axis_angles=[rr.RotationAxisAngle(axis=axis,
+                                                                         radians=angle)],
+                              colors=colour, fill_mode="solid")
     if a is not None and b is not None and radius is not None:
         a, b = np.asarray(a, float), np.asarray(b, float)
         axis, angle = _z_onto(b - a)

@@ -21,7 +21,7 @@ mod trajectory;
 pub use base::{PyDiffDriveCart, PyFixedBase, PyMecanumWheels, PyOmniBase};
 pub use controller::{track, PyController, PyRun, PyStepResult};
 pub use many::track_many;
-pub use obstacles::{iiwa14_collision_shapes, PyBox, PyCapsule, PyHalfSpace, PySphere};
+pub use obstacles::{iiwa14_collision_shapes, PyBox, PyCapsule, PyCylinder, PyHalfSpace, PySphere};
 pub use robot::{clearance, iiwa14, PyMobileManipulator, CAPACITY, STATE_TOLERANCE};
 pub use solver::{SOLVERS, SWARM_CAPACITY};
 pub use trajectory::{paper_trajectories, PyTrajectory};
@@ -67,6 +67,7 @@ fn _baornn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySphere>()?;
     m.add_class::<PyCapsule>()?;
     m.add_class::<PyBox>()?;
+    m.add_class::<PyCylinder>()?;
     m.add_class::<PyHalfSpace>()?;
     m.add_function(wrap_pyfunction!(clearance, m)?)?;
     m.add_function(wrap_pyfunction!(iiwa14_collision_shapes, m)?)?;

@@ -1,4 +1,4 @@
-//! `Sphere`, `Capsule`, `Box`, `HalfSpace` and `clearance`: obstacles and the robot's
+//! `Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace` and `clearance`: obstacles and the robot's
 //! clearance to them, wrapping `mm_kinematics::collision`.
 //!
 //! The classes are frozen values (compare with `==`, pickle, print); every constructor
@@ -27,6 +27,7 @@ fn geometry_error(e: GeometryError) -> PyErr {
         GeometryError::NonFinite { field, .. } => field.name(),
         GeometryError::NegativeRadius { .. } => GeometryField::Radius.name(),
         GeometryError::NonPositiveHalfExtent { .. } => GeometryField::HalfExtents.name(),
+        GeometryError::ZeroLength { .. } => GeometryField::B.name(),
         GeometryError::NonUnitNormal { .. } => GeometryField::Normal.name(),
         GeometryError::NonOrthonormalRotation { .. } => GeometryField::Rotation.name(),
         GeometryError::NoSuchLink { .. } | GeometryError::Full { .. } => "robot_shapes",
@@ -131,6 +132,57 @@ impl PyCapsule {
     fn __repr__(&self) -> String {
         format!(
             "Capsule(a={:?}, b={:?}, radius={})",
+            self.a(),
+            self.b(),
+            self.radius()
+        )
+    }
+}
+
+/// A solid cylinder with flat caps centred at `a` and `b` (3,, distinct) and `radius` (m,
+/// ≥ 0) about the axis between them (a post, a table leg).
+#[pyclass(name = "Cylinder", module = "baornn", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PyCylinder {
+    pub(crate) inner: geo::Cylinder,
+}
+
+#[pymethods]
+impl PyCylinder {
+    #[new]
+    fn new(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        let a = vec3(a, "a")?;
+        let b = vec3(b, "b")?;
+        let inner = geo::Cylinder::new(a, b, radius).map_err(geometry_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Centre of the first cap, m.
+    #[getter]
+    fn a(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.a())
+    }
+
+    /// Centre of the second cap, m.
+    #[getter]
+    fn b(&self) -> (f64, f64, f64) {
+        tuple3(self.inner.b())
+    }
+
+    /// Radius, m.
+    #[getter]
+    fn radius(&self) -> f64 {
+        self.inner.radius()
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn __getnewargs__(&self) -> ((f64, f64, f64), (f64, f64, f64), f64) {
+        (self.a(), self.b(), self.radius())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Cylinder(a={:?}, b={:?}, radius={})",
             self.a(),
             self.b(),
             self.radius()
@@ -260,7 +312,8 @@ impl PyHalfSpace {
     }
 }
 
-/// The obstacles of a Python iterable of `Sphere`, `Capsule`, `Box` and `HalfSpace`.
+/// The obstacles of a Python iterable of `Sphere`, `Capsule`, `Box`, `Cylinder` and
+/// `HalfSpace`.
 pub(crate) fn read_obstacles(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Obstacle>> {
     if obj.is_instance_of::<PyString>() {
         return Err(type_error(name, "expected a list of obstacles, got str"));
@@ -278,7 +331,7 @@ pub(crate) fn read_obstacles(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec
             type_error(
                 &format!("{name}[{i}]"),
                 format!(
-                    "expected a Sphere, Capsule, Box or HalfSpace, got {}",
+                    "expected a Sphere, Capsule, Box, Cylinder or HalfSpace, got {}",
                     type_name(&item)
                 ),
             )
@@ -296,6 +349,9 @@ fn read_obstacle(item: &Bound<'_, PyAny>) -> Option<Obstacle> {
     }
     if let Ok(b) = item.cast::<PyBox>() {
         return Some(b.get().inner.into());
+    }
+    if let Ok(c) = item.cast::<PyCylinder>() {
+        return Some(c.get().inner.into());
     }
     if let Ok(h) = item.cast::<PyHalfSpace>() {
         return Some(h.get().inner.into());
@@ -522,6 +578,12 @@ pub(crate) fn obstacle_dict<'py>(py: Python<'py>, o: &Obstacle) -> PyResult<Boun
             d.set_item("half_extents", list3(b.half_extents()))?;
             d.set_item("rotation", rows)?;
         }
+        Obstacle::Cylinder(c) => {
+            d.set_item("kind", "cylinder")?;
+            d.set_item("a", list3(c.a()))?;
+            d.set_item("b", list3(c.b()))?;
+            d.set_item("radius", c.radius())?;
+        }
         Obstacle::HalfSpace(h) => {
             d.set_item("kind", "half_space")?;
             d.set_item("normal", list3(h.normal()))?;
@@ -531,12 +593,13 @@ pub(crate) fn obstacle_dict<'py>(py: Python<'py>, o: &Obstacle) -> PyResult<Boun
     Ok(d)
 }
 
-/// An obstacle as its Python class (`Sphere`, `Capsule`, `Box`, `HalfSpace`).
+/// An obstacle as its Python class (`Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace`).
 pub(crate) fn obstacle_object<'py>(py: Python<'py>, o: &Obstacle) -> PyResult<Bound<'py, PyAny>> {
     Ok(match *o {
         Obstacle::Sphere(inner) => Bound::new(py, PySphere { inner })?.into_any(),
         Obstacle::Capsule(inner) => Bound::new(py, PyCapsule { inner })?.into_any(),
         Obstacle::Box(inner) => Bound::new(py, PyBox { inner })?.into_any(),
+        Obstacle::Cylinder(inner) => Bound::new(py, PyCylinder { inner })?.into_any(),
         Obstacle::HalfSpace(inner) => Bound::new(py, PyHalfSpace { inner })?.into_any(),
     })
 }

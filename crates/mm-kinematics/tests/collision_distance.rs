@@ -10,7 +10,7 @@
 //! |segment| · 1e-13 in the value, far below the tolerance.
 
 use mm_kinematics::collision::distance::{capsule_capsule, capsule_obstacle, sphere_obstacle};
-use mm_kinematics::collision::{Capsule, HalfSpace, Obstacle, OrientedBox, Sphere};
+use mm_kinematics::collision::{Capsule, Cylinder, HalfSpace, Obstacle, OrientedBox, Sphere};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -89,6 +89,27 @@ fn ref_point_box(p: &V, center: &V, half: &V, rot: &Matrix3<f64>) -> f64 {
     (p - x).norm()
 }
 
+/// Signed distance from `p` to the cylinder with cap centres `a`, `b` and radius `r`, from
+/// its nearest point: measured from `a` along the axis and from the axis, clamped into the
+/// solid for a point outside; inside, minus the nearest of the two caps and the side.
+fn ref_point_cylinder(p: &V, a: &V, b: &V, r: f64) -> f64 {
+    let len = (b - a).norm();
+    let u = (b - a) / len;
+    let s = (p - a).dot(&u);
+    let radial = p - a - u * s;
+    let rho = radial.norm();
+    if (0.0..=len).contains(&s) && rho <= r {
+        return -(s.min(len - s).min(r - rho));
+    }
+    let along = a + u * s.clamp(0.0, len);
+    let nearest = if rho > r {
+        along + radial * (r / rho)
+    } else {
+        along + radial
+    };
+    (p - nearest).norm()
+}
+
 /// The reference signed distance of a core segment grown by `r` to an obstacle given by its
 /// point signed distance.
 fn ref_core(a: &V, b: &V, r: f64, sd: impl Fn(&V) -> f64) -> f64 {
@@ -101,6 +122,7 @@ fn ref_obstacle(a: &V, b: &V, r: f64, o: &RefObstacle) -> f64 {
         RefObstacle::Capsule(p, q, rr) => ref_core(a, b, r, |x| ref_point_segment(x, p, q) - rr),
         RefObstacle::Box(c, h, rot) => ref_core(a, b, r, |x| ref_point_box(x, c, h, rot)),
         RefObstacle::Half(n, off) => ref_core(a, b, r, |x| n.dot(x) - off),
+        RefObstacle::Cylinder(p, q, rr) => ref_core(a, b, r, |x| ref_point_cylinder(x, p, q, *rr)),
     }
 }
 
@@ -110,6 +132,7 @@ enum RefObstacle {
     Capsule(V, V, f64),
     Box(V, V, Matrix3<f64>),
     Half(V, f64),
+    Cylinder(V, V, f64),
 }
 
 fn unit(rng: &mut Xoshiro256PlusPlus) -> V {
@@ -182,7 +205,7 @@ fn random_rotation(rng: &mut Xoshiro256PlusPlus) -> Matrix3<f64> {
         .into_inner()
 }
 
-/// A random obstacle of `kind` (0 sphere, 1 capsule, 2 box, 3 half-space), with its raw
+/// A random obstacle of `kind` (0 sphere, 1 capsule, 2 box, 3 half-space, 4 cylinder), with its raw
 /// numbers and a core segment (for the generators of nearby robot segments).
 fn obstacle(rng: &mut Xoshiro256PlusPlus, kind: u32) -> (Obstacle, RefObstacle, (V, V)) {
     match kind {
@@ -222,6 +245,20 @@ fn obstacle(rng: &mut Xoshiro256PlusPlus, kind: u32) -> (Obstacle, RefObstacle, 
                 OrientedBox::new(c, h, rot).unwrap().into(),
                 RefObstacle::Box(c, h, rot),
                 (c - axis * 0.5, c + axis * 0.5),
+            )
+        }
+        4 => {
+            let (p, q) = loop {
+                let (p, q) = segment(rng, None);
+                if (q - p).norm() > 1e-3 {
+                    break (p, q);
+                }
+            };
+            let r = radius(rng);
+            (
+                Cylinder::new(p, q, r).unwrap().into(),
+                RefObstacle::Cylinder(p, q, r),
+                (p, q),
             )
         }
         _ => {
@@ -324,6 +361,83 @@ fn capsule_against_box() {
 #[test]
 fn capsule_against_half_space() {
     check_covered(check_kind(8, false, 3));
+}
+
+#[test]
+fn sphere_against_cylinder() {
+    check_covered(check_kind(9, true, 4));
+}
+
+#[test]
+fn capsule_against_cylinder() {
+    check_covered(check_kind(10, false, 4));
+}
+
+/// A cylinder against capsules apart from it, by brute force: the smallest distance between
+/// points sampled on the robot's core segment and on the cylinder's surface (caps on polar
+/// grids, the side on a grid of heights and angles), minus the capsule's radius. A sampled
+/// distance is never below the true one, and above it by at most the sampling's spacing.
+#[test]
+fn cylinder_distance_against_sampled_surface() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+    let (nt, nz, nr, nphi) = (101, 60, 30, 240);
+    let mut checked = 0;
+    while checked < 60 {
+        let (Obstacle::Cylinder(cyl), ..) = obstacle(&mut rng, 4) else {
+            unreachable!()
+        };
+        let (a, b) = segment(&mut rng, Some((cyl.a(), cyl.b())));
+        let r = radius(&mut rng);
+        let got = capsule_obstacle(&Capsule::new(a, b, r).unwrap(), &Obstacle::Cylinder(cyl));
+        if got < 0.02 {
+            continue; // overlapping or nearly: the surface samples do not bound those
+        }
+        let u = cyl.axis();
+        let e1 = u
+            .cross(&if u.x.abs() < 0.9 { V::x() } else { V::y() })
+            .normalize();
+        let e2 = u.cross(&e1);
+        let ring = |k: usize| {
+            let phi = std::f64::consts::TAU * k as f64 / nphi as f64;
+            e1 * phi.cos() + e2 * phi.sin()
+        };
+        let mut surface = Vec::new();
+        for k in 0..nphi {
+            let w = ring(k);
+            for i in 0..=nz {
+                let z = cyl.a() + (cyl.b() - cyl.a()) * (i as f64 / nz as f64);
+                surface.push(z + w * cyl.radius());
+            }
+            for j in 0..=nr {
+                let rho = cyl.radius() * j as f64 / nr as f64;
+                surface.push(cyl.a() + w * rho);
+                surface.push(cyl.b() + w * rho);
+            }
+        }
+        let mut sampled = f64::INFINITY;
+        for i in 0..=nt {
+            let x = a + (b - a) * (i as f64 / nt as f64);
+            for s in &surface {
+                sampled = sampled.min((x - s).norm());
+            }
+        }
+        let sampled = sampled - r;
+        // Spacing: along the segment, around the rim, across the caps and along the side.
+        let spacing = (b - a).norm() / nt as f64
+            + std::f64::consts::TAU * cyl.radius() / nphi as f64
+            + cyl.radius() / nr as f64
+            + 2.0 * cyl.half_length() / nz as f64;
+        assert!(
+            got <= sampled + 1e-12,
+            "case {checked}: {got} is above the sampled distance {sampled}"
+        );
+        assert!(
+            sampled - got <= spacing,
+            "case {checked}: {got} is {} below the sampled distance {sampled} (spacing {spacing})",
+            sampled - got
+        );
+        checked += 1;
+    }
 }
 
 /// Self-collision pairs are capsule–capsule too, through `capsule_capsule`.

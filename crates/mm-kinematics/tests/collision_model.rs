@@ -5,8 +5,8 @@
 use mm_kinematics::collision::distance::{capsule_capsule, capsule_obstacle};
 use mm_kinematics::collision::{
     clearance, clearance_at_least, default_cart_footprint, iiwa14_collision_model, Body, Capsule,
-    ClearancePair, CollisionModel, GeometryError, GeometryField, HalfSpace, Obstacle, ObstacleSet,
-    OrientedBox, ShapeKind, Sphere, IIWA14_DRAKE_CYLINDERS, IIWA14_PADDING,
+    ClearancePair, CollisionModel, Cylinder, GeometryError, GeometryField, HalfSpace, Obstacle,
+    ObstacleSet, OrientedBox, ShapeKind, Sphere, IIWA14_DRAKE_CYLINDERS, IIWA14_PADDING,
 };
 use mm_kinematics::math::{rpy_matrix, RigidTransform};
 use mm_kinematics::{iiwa14, ChainBuilder, Joint, JointKind, MobileManipulator, RobotState};
@@ -273,20 +273,32 @@ fn builtin_self_pairs_are_clear_at_home_and_neighbours_would_not_be() {
 /// test agrees with it.
 #[test]
 fn clearance_equals_brute_force_over_all_pairs() {
+    clearance_equals_brute_force(13, 4);
+}
+
+/// As [`clearance_equals_brute_force_over_all_pairs`], with cylinders among the obstacles.
+#[test]
+fn clearance_equals_brute_force_with_cylinders() {
+    clearance_equals_brute_force(14, 5);
+}
+
+/// 10⁴ random states, each with up to 8 obstacles of the first `kinds` kinds of
+/// [`random_obstacle`].
+fn clearance_equals_brute_force(seed: u64, kinds: u32) {
     let robot: MobileManipulator<7> = iiwa14();
     let mut model = iiwa14_collision_model::<9>();
     model
         .push(Body::Cart, default_cart_footprint(robot.cart().unwrap()))
         .unwrap();
     model.add_self_pair(8, 3).unwrap();
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(13);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut below_zero = 0;
     let mut self_closest = 0;
     for case in 0..10_000 {
         let state = random_state(&robot, &mut rng);
         let count = rng.random_range(0..=8usize);
         let obstacles: Vec<Obstacle> = (0..count)
-            .map(|_| random_obstacle(&mut rng, &state))
+            .map(|_| random_obstacle(&mut rng, &state, kinds))
             .collect();
         let poses = robot.link_poses(&state);
         let got = clearance(&model, &poses, &obstacles).unwrap();
@@ -337,7 +349,9 @@ fn clearance_equals_brute_force_over_all_pairs() {
     assert!(!clearance_at_least(&model, &poses, &[], f64::NAN).unwrap());
 }
 
-fn random_obstacle(rng: &mut Xoshiro256PlusPlus, state: &RobotState<7>) -> Obstacle {
+/// A random obstacle near the robot: sphere, capsule, box, half-space or cylinder (kind
+/// drawn from `0..kinds`).
+fn random_obstacle(rng: &mut Xoshiro256PlusPlus, state: &RobotState<7>, kinds: u32) -> Obstacle {
     let around = V::new(state.cart.x, state.cart.y, 0.9);
     let p = |rng: &mut Xoshiro256PlusPlus| {
         around
@@ -347,7 +361,7 @@ fn random_obstacle(rng: &mut Xoshiro256PlusPlus, state: &RobotState<7>) -> Obsta
                 rng.random_range(-0.9..0.9),
             )
     };
-    match rng.random_range(0..4u32) {
+    match rng.random_range(0..kinds) {
         0 => Sphere::new(p(rng), rng.random_range(0.0..0.3))
             .unwrap()
             .into(),
@@ -369,6 +383,9 @@ fn random_obstacle(rng: &mut Xoshiro256PlusPlus, state: &RobotState<7>) -> Obsta
                 .unwrap()
                 .into()
         }
+        4 => Cylinder::new(p(rng), p(rng), rng.random_range(0.0..0.2))
+            .unwrap()
+            .into(),
         _ => {
             let n = V::new(
                 rng.random_range(-0.3..0.3),
@@ -432,6 +449,31 @@ fn bad_shapes_are_typed_errors() {
     );
     // A zero-length capsule is a sphere, a zero radius a segment: both valid.
     assert!(Capsule::new(o, o, 0.1).is_ok());
+    // A cylinder needs an axis; its error names the shape.
+    assert_eq!(
+        Cylinder::new(o, o, 0.1),
+        Err(GeometryError::ZeroLength {
+            shape: ShapeKind::Cylinder
+        })
+    );
+    assert_eq!(
+        Cylinder::new(o, V::new(f64::MAX, 0.0, 0.0), 0.1).unwrap_err(),
+        Cylinder::new(o, V::new(-f64::MAX, f64::MAX, 0.0), 0.1).unwrap_err()
+    );
+    assert_eq!(
+        Cylinder::new(o, V::z(), -1.0),
+        Err(GeometryError::NegativeRadius {
+            shape: ShapeKind::Cylinder
+        })
+    );
+    assert_eq!(
+        GeometryError::ZeroLength {
+            shape: ShapeKind::Cylinder
+        }
+        .to_string(),
+        "Cylinder: a and b must differ"
+    );
+    assert!(Cylinder::new(o, V::z(), 0.0).is_ok());
     assert!(Capsule::new(o, V::x(), 0.0).is_ok());
     assert_eq!(
         OrientedBox::axis_aligned(o, V::new(0.1, 0.0, 0.1)),

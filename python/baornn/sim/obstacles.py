@@ -1,5 +1,5 @@
-"""baornn obstacle shapes (`Sphere`, `Capsule`, `Box`, `HalfSpace`) as MuJoCo geoms of the
-world body."""
+"""baornn obstacle shapes (`Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace`) as MuJoCo
+geoms of the world body."""
 
 from __future__ import annotations
 
@@ -44,9 +44,14 @@ def add_obstacle(body, shape, name: str, rgba=(0.85, 0.3, 0.3, 0.6)):
         rotation = shape.rotation if shape.rotation is not None else np.eye(3)
         return body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=list(shape.center),
                              quat=quat_of(rotation), size=list(shape.half_extents), **kw)
+    if isinstance(shape, baornn.Cylinder):
+        a, b = np.asarray(shape.a), np.asarray(shape.b)
+        return body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                             fromto=[*a.tolist(), *b.tolist()], size=[shape.radius, 0, 0], **kw)
     if isinstance(shape, baornn.HalfSpace):
         n = np.asarray(shape.normal, dtype=float)
         return body.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, pos=(n * shape.offset).tolist(),
                              quat=_plane_quat(n), size=[0, 0, 0.05], **kw)
     raise TypeError(
-        f"obstacles: expected Sphere, Capsule, Box or HalfSpace, got {type(shape).__name__}")
+        "obstacles: expected Sphere, Capsule, Box, Cylinder or HalfSpace, got "
+        f"{type(shape).__name__}")

@@ -363,6 +363,20 @@ fn pass_n<const STOP: bool, const C: usize>(
                     }
                 }
             }
+            Obstacle::Cylinder(cyl) => {
+                // The cylinder lies inside the capsule on its axis with its radius: that
+                // capsule's bound (its core against each shape's bounding sphere) holds.
+                lanes.centres_to_segment_sq(&cyl.a(), &cyl.b(), len, &mut v);
+                let r = cyl.radius();
+                if !any_below(&v, r, &lanes.bound, limit, false, len) {
+                    continue;
+                }
+                for (i, w) in world.iter().enumerate().take(len) {
+                    if may_be_below(v[i], r + w.bound, limit) {
+                        found!(core_obstacle(&w.a, &w.b, w.radius, o), pair(i, k));
+                    }
+                }
+            }
             Obstacle::Box(bx) => {
                 // The core's extents against the box's along its axes; a core whose extents
                 // all overlap the box's is never skipped.

@@ -14,7 +14,7 @@
 //!   `r_A`. That is the exact signed distance (minus the penetration depth) for a sphere
 //!   against anything, and for a capsule against a half-space, a sphere, or a capsule or box
 //!   that the capsule's core segment does not cross. When the core segment crosses a capsule's
-//!   core or the inside of a box, the true penetration depth (the shortest translation that
+//!   core or the inside of a box or a cylinder, the true penetration depth (the shortest translation that
 //!   separates them) can be larger than the value says: the value is then an upper bound
 //!   of the true signed distance, still negative. A constraint `d ≥ margin ≥ 0` is therefore
 //!   decided exactly; below zero the value is a consistent measure of depth.
@@ -23,10 +23,16 @@
 //! convex, piecewise quadratic function of the segment parameter (the squared distance), found
 //! piece by piece in closed form, and when the segment enters the box the minimum of a
 //! piecewise linear one (the largest face distance), found at the crossings of its lines.
+//!
+//! A segment against a cylinder is the minimum of the cylinder's signed distance along the
+//! segment, a convex function of the segment parameter (the signed distance of a convex set
+//! is convex), found by golden-section search to the rounding of the parameter: every
+//! candidate is a point of the segment, so the value is at most a few ulps of the segment's
+//! length above the true minimum, never below it.
 
 use nalgebra::Vector3;
 
-use super::shapes::{Capsule, HalfSpace, Obstacle, OrientedBox, Sphere};
+use super::shapes::{Capsule, Cylinder, HalfSpace, Obstacle, OrientedBox, Sphere};
 
 /// Squared distance from `p` to the segment `a`–`b` (a point if `a == b`).
 #[inline]
@@ -91,6 +97,61 @@ pub fn point_box_signed(p: &Vector3<f64>, h: &Vector3<f64>) -> f64 {
     let q = p.abs() - h;
     let outside = q.sup(&Vector3::zeros()).norm();
     outside + q.max().min(0.0)
+}
+
+/// Signed distance from the world point `p` to the cylinder `c`: the Euclidean distance
+/// outside, minus the distance to the nearest of its side and caps inside.
+#[inline]
+pub fn point_cylinder_signed(p: &Vector3<f64>, c: &Cylinder) -> f64 {
+    let (z, rho) = c.to_axial(p);
+    let (dz, dr) = (z.abs() - c.half_length(), rho - c.radius());
+    if dz <= 0.0 && dr <= 0.0 {
+        dz.max(dr)
+    } else {
+        libm::hypot(dz.max(0.0), dr.max(0.0))
+    }
+}
+
+/// Golden-section steps of [`segment_cylinder_min`]: 0.618^80 ≈ 2e-17, below the rounding of
+/// a parameter in [0, 1].
+const CYLINDER_STEPS: usize = 80;
+
+/// The parameter `t` in [0, 1] of the point of the segment `a`–`b` deepest in (or nearest
+/// to) the cylinder `c`, and the cylinder's signed distance there (see the module docs).
+pub fn segment_cylinder_min(a: &Vector3<f64>, b: &Vector3<f64>, c: &Cylinder) -> (f64, f64) {
+    let d = b - a;
+    let f = |t: f64| point_cylinder_signed(&(a + d * t), c);
+    let (mut best_t, mut best) = (0.0, f(0.0));
+    if a == b {
+        return (best_t, best);
+    }
+    let end = f(1.0);
+    if end < best {
+        (best_t, best) = (1.0, end);
+    }
+    const G: f64 = 0.618_033_988_749_894_8;
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let (mut x1, mut x2) = (hi - G * (hi - lo), lo + G * (hi - lo));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..CYLINDER_STEPS {
+        if f1 <= f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - G * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + G * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    for (t, v) in [(x1, f1), (x2, f2)] {
+        if v < best {
+            (best_t, best) = (t, v);
+        }
+    }
+    (best_t, best)
 }
 
 /// Squared distance from `p` (box frame) to the box, 0 inside.
@@ -213,6 +274,7 @@ pub fn core_obstacle(a: &Vector3<f64>, b: &Vector3<f64>, radius: f64, obstacle: 
             }
         }
         Obstacle::HalfSpace(hs) => half_space_core(a, b, hs) - radius,
+        Obstacle::Cylinder(c) => segment_cylinder_min(a, b, c).1 - radius,
     }
 }
 

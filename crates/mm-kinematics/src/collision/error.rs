@@ -13,6 +13,8 @@ pub enum ShapeKind {
     Box,
     /// A [`HalfSpace`](super::HalfSpace).
     HalfSpace,
+    /// A [`Cylinder`](super::Cylinder).
+    Cylinder,
 }
 
 impl ShapeKind {
@@ -23,6 +25,7 @@ impl ShapeKind {
             ShapeKind::Capsule => "Capsule",
             ShapeKind::Box => "Box",
             ShapeKind::HalfSpace => "HalfSpace",
+            ShapeKind::Cylinder => "Cylinder",
         }
     }
 }
@@ -33,11 +36,11 @@ impl ShapeKind {
 pub enum GeometryField {
     /// A sphere's or box's centre.
     Center,
-    /// A sphere's or capsule's radius.
+    /// A sphere's, capsule's or cylinder's radius.
     Radius,
-    /// A capsule's first end point.
+    /// A capsule's or cylinder's first end point.
     A,
-    /// A capsule's second end point.
+    /// A capsule's or cylinder's second end point.
     B,
     /// A box's half extents.
     HalfExtents,
@@ -77,6 +80,11 @@ pub enum GeometryError {
     },
     /// A negative radius.
     NegativeRadius {
+        /// The shape being built.
+        shape: ShapeKind,
+    },
+    /// A cylinder whose end points coincide (it would have no axis).
+    ZeroLength {
         /// The shape being built.
         shape: ShapeKind,
     },
@@ -139,6 +147,9 @@ impl fmt::Display for GeometryError {
             }
             GeometryError::NegativeRadius { shape } => {
                 write!(f, "{}: radius must be non-negative", shape.name())
+            }
+            GeometryError::ZeroLength { shape } => {
+                write!(f, "{}: a and b must differ", shape.name())
             }
             GeometryError::NonPositiveHalfExtent { axis } => {
                 write!(f, "Box: half_extents[{axis}] must be positive")

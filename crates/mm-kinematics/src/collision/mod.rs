@@ -1,6 +1,6 @@
 //! Obstacles, the robot's collision model and the clearance between them: no_std, no heap.
 //!
-//! - [`Sphere`], [`Capsule`], [`OrientedBox`], [`HalfSpace`]: checked primitives; an
+//! - [`Sphere`], [`Capsule`], [`OrientedBox`], [`Cylinder`], [`HalfSpace`]: checked primitives; an
 //!   [`Obstacle`] is any of them, held by the caller in a slice or an [`ObstacleSet`].
 //! - [`CollisionModel`]: spheres and capsules on the robot's bodies ([`Body`]), with
 //!   optional self-collision pairs; [`iiwa14_collision_model`] is the built-in one.
@@ -20,8 +20,8 @@
 //! admissible against its own clearance, and a state below the margin can only be left for
 //! one with at least as much clearance.
 //!
-//! Distances are exact for every primitive pair (see [`distance`] for what a negative value
-//! means). Bound tests skip pairs that cannot beat the smallest distance found so far (or the
+//! Distances are exact for every primitive pair (a cylinder's to the rounding of a
+//! one-dimensional search; see [`distance`], also for what a negative value means). Bound tests skip pairs that cannot beat the smallest distance found so far (or the
 //! threshold); they are true lower bounds with a margin for rounding, so the result is
 //! unchanged by them, bit for bit.
 //!
@@ -63,7 +63,7 @@ pub use model::{
     RobotShape, IIWA14_DRAKE_CYLINDERS, IIWA14_PADDING, IIWA14_SHAPES, IIWA14_WRIST_CAPSULES,
 };
 pub use shapes::{
-    Capsule, HalfSpace, Obstacle, ObstacleSet, OrientedBox, Sphere, NORMAL_TOLERANCE,
+    Capsule, Cylinder, HalfSpace, Obstacle, ObstacleSet, OrientedBox, Sphere, NORMAL_TOLERANCE,
     ROTATION_TOLERANCE,
 };
 pub use witness::{self_witnesses, witnesses, SelfWitness, Witness};

@@ -1,5 +1,5 @@
-//! The primitive shapes: spheres and capsules (robot and obstacles), oriented boxes and
-//! half-spaces (obstacles only), each built by a checked constructor so that every value of
+//! The primitive shapes: spheres and capsules (robot and obstacles), oriented boxes,
+//! cylinders and half-spaces (obstacles only), each built by a checked constructor so that every value of
 //! these types is valid; and [`ObstacleSet`], caller-owned fixed-capacity storage.
 
 use nalgebra::{Matrix3, Vector3};
@@ -223,6 +223,97 @@ impl OrientedBox {
     }
 }
 
+/// A solid cylinder with flat caps: every point whose projection on the axis `a`–`b` falls
+/// between `a` and `b` and which lies within `radius` of that axis (a capsule without its
+/// round ends: a post, a can, a table leg).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cylinder {
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    radius: f64,
+    /// (b − a) / |b − a|.
+    axis: Vector3<f64>,
+    /// |b − a| / 2.
+    half_length: f64,
+}
+
+impl Cylinder {
+    /// A checked cylinder: finite, distinct end points (the centres of its caps) and a
+    /// finite non-negative radius.
+    pub fn new(a: Vector3<f64>, b: Vector3<f64>, radius: f64) -> Result<Self, GeometryError> {
+        finite_vector(&a, ShapeKind::Cylinder, GeometryField::A)?;
+        finite_vector(&b, ShapeKind::Cylinder, GeometryField::B)?;
+        let radius = radius_checked(radius, ShapeKind::Cylinder)?;
+        let length = (b - a).norm();
+        if !length.is_finite() {
+            return Err(GeometryError::NonFinite {
+                shape: ShapeKind::Cylinder,
+                field: GeometryField::B,
+            });
+        }
+        if length == 0.0 {
+            return Err(GeometryError::ZeroLength {
+                shape: ShapeKind::Cylinder,
+            });
+        }
+        Ok(Self {
+            a,
+            b,
+            radius,
+            axis: (b - a) / length,
+            half_length: 0.5 * length,
+        })
+    }
+
+    /// Centre of the first cap.
+    pub fn a(&self) -> Vector3<f64> {
+        self.a
+    }
+
+    /// Centre of the second cap.
+    pub fn b(&self) -> Vector3<f64> {
+        self.b
+    }
+
+    /// Radius, metres.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Half the length along the axis, metres.
+    pub fn half_length(&self) -> f64 {
+        self.half_length
+    }
+
+    /// The unit axis, from `a` towards `b`.
+    pub fn axis(&self) -> Vector3<f64> {
+        self.axis
+    }
+
+    /// Centre, halfway between the caps.
+    pub fn center(&self) -> Vector3<f64> {
+        (self.a + self.b) * 0.5
+    }
+
+    /// A world point as (distance along the axis from the centre, distance from the axis).
+    #[inline]
+    pub fn to_axial(&self, p: &Vector3<f64>) -> (f64, f64) {
+        let w = p - self.center();
+        let z = w.dot(&self.axis);
+        (z, (w - self.axis * z).norm())
+    }
+
+    /// The cylinder moved by `t` (a rigid transform keeps it valid).
+    pub fn transformed(&self, t: &RigidTransform) -> Self {
+        Self {
+            a: t.transform_point(&self.a),
+            b: t.transform_point(&self.b),
+            axis: t.rotation * self.axis,
+            ..*self
+        }
+    }
+}
+
 /// A half-space, the solid side of a plane: the points with `normal · x ≤ offset` are inside
 /// (the obstacle), those with `normal · x ≥ offset` are free. A floor at height 0 is
 /// `normal = (0, 0, 1)`, `offset = 0`.
@@ -272,6 +363,8 @@ pub enum Obstacle {
     Box(OrientedBox),
     /// A half-space (a floor, a wall).
     HalfSpace(HalfSpace),
+    /// A cylinder with flat caps (a post, a table leg).
+    Cylinder(Cylinder),
 }
 
 impl Obstacle {
@@ -282,6 +375,7 @@ impl Obstacle {
             Obstacle::Capsule(c) => Some(((c.a + c.b) * 0.5, c.half_length + c.radius)),
             Obstacle::Box(b) => Some((b.center, b.bound)),
             Obstacle::HalfSpace(_) => None,
+            Obstacle::Cylinder(c) => Some((c.center(), libm::hypot(c.half_length, c.radius))),
         }
     }
 }
@@ -301,6 +395,12 @@ impl From<Capsule> for Obstacle {
 impl From<OrientedBox> for Obstacle {
     fn from(b: OrientedBox) -> Self {
         Obstacle::Box(b)
+    }
+}
+
+impl From<Cylinder> for Obstacle {
+    fn from(c: Cylinder) -> Self {
+        Obstacle::Cylinder(c)
     }
 }
 

@@ -13,7 +13,10 @@
 use nalgebra::Vector3;
 
 use super::broad::{world_cores, WorldCore};
-use super::distance::{core_obstacle, point_box_signed, point_segment_sq, segment_segment_sq};
+use super::distance::{
+    core_obstacle, point_box_signed, point_cylinder_signed, point_segment_sq, segment_cylinder_min,
+    segment_segment_sq,
+};
 use super::{Body, CollisionModel, GeometryError, LinkPoses, Obstacle};
 use crate::joint::JointKind;
 use crate::robot::{MobileManipulator, RobotState};
@@ -182,6 +185,35 @@ fn core_witness(
             };
             (a + d * t, bx.rotation() * nl)
         }
+        Obstacle::Cylinder(c) => {
+            let (t, _) = segment_cylinder_min(a, b, c);
+            let p = a + d * t;
+            let axis = c.axis();
+            let w = p - c.center();
+            let z = w.dot(&axis);
+            // Out of the side: away from the axis (any way across it on the axis itself).
+            let across = if axis.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
+            let radial = unit_or(w - axis * z, axis.cross(&across).normalize());
+            let along = if z < 0.0 { -axis } else { axis };
+            let (dz, dr) = (
+                z.abs() - c.half_length(),
+                (w - axis * z).norm() - c.radius(),
+            );
+            let n = if dz > 0.0 || dr > 0.0 {
+                // Outside: the gradient of the distance to the nearest point of the solid.
+                unit_or(along * dz.max(0.0) + radial * dr.max(0.0), Vector3::z())
+            } else if dz > dr {
+                // Inside: out through the nearest cap, or the side.
+                along
+            } else {
+                radial
+            };
+            (p, n)
+        }
     }
 }
 
@@ -197,6 +229,7 @@ fn lower_bound(centre: &Vector3<f64>, bound: f64, o: &Obstacle) -> f64 {
         }
         Obstacle::HalfSpace(h) => h.normal().dot(centre) - h.offset() - bound,
         Obstacle::Box(b) => point_box_signed(&b.to_local(centre), &b.half_extents()) - bound,
+        Obstacle::Cylinder(c) => point_cylinder_signed(centre, c) - bound,
     }
 }
 
@@ -379,9 +412,11 @@ impl<const N: usize> MobileManipulator<N> {
 mod tests {
     use super::*;
     use crate::collision::distance::core_obstacle;
-    use crate::collision::{iiwa14_collision_model, Capsule, HalfSpace, OrientedBox, Sphere};
+    use crate::collision::{
+        iiwa14_collision_model, Capsule, Cylinder, HalfSpace, OrientedBox, Sphere,
+    };
 
-    fn obstacles() -> [Obstacle; 4] {
+    fn obstacles() -> [Obstacle; 5] {
         [
             Sphere::new(Vector3::new(0.5, 0.2, 1.0), 0.1)
                 .unwrap()
@@ -401,6 +436,13 @@ mod tests {
             )
             .unwrap()
             .into(),
+            Cylinder::new(
+                Vector3::new(0.3, 0.4, 0.6),
+                Vector3::new(-0.2, 0.6, 1.3),
+                0.12,
+            )
+            .unwrap()
+            .into(),
         ]
     }
 
@@ -416,6 +458,7 @@ mod tests {
             }
             Obstacle::HalfSpace(h) => h.normal().dot(p) - h.offset() - radius,
             Obstacle::Box(b) => point_box_signed(&b.to_local(p), &b.half_extents()) - radius,
+            Obstacle::Cylinder(c) => point_cylinder_signed(p, c) - radius,
         }
     }
 
@@ -433,7 +476,7 @@ mod tests {
             let poses = robot.link_poses(&s);
             let mut out = [Witness::EMPTY; 64];
             let n = witnesses(&model, &poses, &obstacles, f64::INFINITY, &mut out).unwrap();
-            assert_eq!(n, 32);
+            assert_eq!(n, 8 * obstacles.len());
             let mut pairs = [SelfWitness::EMPTY; 16];
             let n_self = self_witnesses(&model, &poses, f64::INFINITY, &mut pairs).unwrap();
             // The smallest of them is the clearance, bit for bit.
