@@ -37,7 +37,7 @@ fn main() {
         &problem.robot().home(),
         &TrackingOptions::default(),
         |r| {
-            worst = worst.max(r.objective);
+            worst = worst.max(r.position_error);
             if r.status.exit == ExitReason::Improved {
                 improved += 1;
             }
@@ -51,7 +51,7 @@ fn main() {
                 println!(
                     "t={:5.2} err={:.4} q={:?} {:?} {:?}",
                     r.t,
-                    r.objective,
+                    r.position_error,
                     r.state.q.map(|v| (v * 100.0).round() / 100.0),
                     r.status.exit,
                     r.base_command

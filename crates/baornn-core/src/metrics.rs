@@ -90,9 +90,9 @@ impl MetricsAccumulator {
     /// Adds one tick.
     pub fn push<const N: usize>(&mut self, record: &TickRecord<N>) {
         let e = [record.error.x, record.error.y, record.error.z];
-        self.all.add(record.objective, e);
+        self.all.add(record.position_error, e);
         if record.t >= self.settle_time - 1e-9 {
-            self.settled.add(record.objective, e);
+            self.settled.add(record.position_error, e);
         }
         self.evaluations += u64::from(record.evaluations);
         self.max_evaluations = self.max_evaluations.max(record.evaluations);

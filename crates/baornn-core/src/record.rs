@@ -24,14 +24,17 @@ pub struct TickRecord<const N: usize> {
     pub reference: Vector3<f64>,
     /// e = F(Θ_{k+1}) − x_r (eq. 21), metres.
     pub error: Vector3<f64>,
-    /// ‖e‖, metres: the paper's g (the objective of the position task).
-    pub objective: f64,
+    /// ‖e‖, the tip position error, metres, whatever the task: the paper's g (the objective
+    /// of the position task).
+    pub position_error: f64,
     /// The base command held over the tick (wheel speeds, rad/s, for a cart).
     pub base_command: BaseCommand,
     /// Objective evaluations the tick used.
     pub evaluations: u32,
-    /// The problem's objective at Θ_{k+1} (equal to `objective` for the position task).
-    pub value: f64,
+    /// The task value: the problem's objective at Θ_{k+1}, the one the solver minimised
+    /// ([`TickOutcome::objective`](crate::TickOutcome::objective)); equal to
+    /// `position_error` for the position task.
+    pub task_value: f64,
     /// R_target(t_{k+1}), if the trajectory has an orientation.
     pub reference_rotation: Option<Rotation3<f64>>,
     /// R(Θ_{k+1}), the world tip rotation.

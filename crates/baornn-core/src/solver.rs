@@ -71,7 +71,8 @@ pub struct TickStatus {
 pub struct TickOutcome<const N: usize> {
     /// The next state Θ_{k+1}, feasible by construction.
     pub state: RobotState<N>,
-    /// The objective at Θ_{k+1} (g(x_r, Θ_{k+1}) for the position task), metres.
+    /// The task value: the objective the solver minimised, at Θ_{k+1} (the position error
+    /// g(x_r, Θ_{k+1}) for the position task), metres.
     pub objective: f64,
     /// Objective evaluations (forward-kinematics calls) spent.
     pub evaluations: u32,

@@ -177,10 +177,10 @@ where
             tip,
             reference,
             error,
-            objective: error.norm(),
+            position_error: error.norm(),
             base_command: out.base_command,
             evaluations: out.evaluations,
-            value: out.objective,
+            task_value: out.objective,
             reference_rotation: goal.rotation,
             tip_rotation,
             rotation_error: problem

@@ -109,7 +109,7 @@ fn run_circle(seed: u64, params: BaornnParams) -> Vec<(RobotState<7>, f64)> {
             duration: 2.0,
             settle_time: 0.0,
         },
-        |r| out.push((r.state, r.objective)),
+        |r| out.push((r.state, r.position_error)),
     )
     .unwrap();
     out

@@ -796,7 +796,7 @@ impl PyRun {
     /// `task_value`.
     #[getter]
     fn objective<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let v: Vec<f64> = self.records.iter().map(|r| r.objective).collect();
+        let v: Vec<f64> = self.records.iter().map(|r| r.position_error).collect();
         PyArray1::from_vec(py, v)
     }
 
@@ -811,7 +811,7 @@ impl PyRun {
     /// position task without posture or base terms.
     #[getter]
     fn task_value<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let v: Vec<f64> = self.records.iter().map(|r| r.value).collect();
+        let v: Vec<f64> = self.records.iter().map(|r| r.task_value).collect();
         PyArray1::from_vec(py, v)
     }
 
