@@ -459,3 +459,11 @@ pub(crate) fn command_values(command: &BaseCommand) -> Vec<f64> {
     let (v, n) = command.values();
     v[..n].to_vec()
 }
+
+/// The error of `wheel_speeds` on a robot whose base has no wheels.
+pub(crate) fn no_wheels() -> PyErr {
+    value_error(
+        "wheel_speeds",
+        "only a differential-drive base has wheel speeds; use base_command",
+    )
+}

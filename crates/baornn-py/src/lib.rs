@@ -15,15 +15,21 @@ mod convert;
 mod many;
 mod obstacles;
 mod robot;
+mod run;
 mod solver;
+mod step_result;
+mod tracking;
 mod trajectory;
 
 pub use base::{PyDiffDriveCart, PyFixedBase, PyMecanumWheels, PyOmniBase};
-pub use controller::{track, PyController, PyRun, PyStepResult};
+pub use controller::PyController;
 pub use many::track_many;
 pub use obstacles::{iiwa14_collision_shapes, PyBox, PyCapsule, PyHalfSpace, PySphere};
 pub use robot::{clearance, iiwa14, PyMobileManipulator, CAPACITY, STATE_TOLERANCE};
+pub use run::PyRun;
 pub use solver::{SOLVERS, SWARM_CAPACITY};
+pub use step_result::PyStepResult;
+pub use tracking::track;
 pub use trajectory::{paper_trajectories, PyTrajectory};
 
 pyo3::create_exception!(

@@ -8,9 +8,10 @@ use pyo3::types::{PyDict, PyInt};
 use rayon::prelude::*;
 
 use crate::args::{type_error, value_error};
-use crate::controller::{PyRun, TrackArgs, TrackDone, TrackJob};
 use crate::robot::PyMobileManipulator;
+use crate::run::PyRun;
 use crate::solver::extract_seed;
+use crate::tracking::{TrackArgs, TrackDone, TrackJob};
 use crate::trajectory::PyTrajectory;
 
 /// One argument of `track_many`: a single item or a sequence of them.
