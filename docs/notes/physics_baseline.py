@@ -19,7 +19,7 @@ for name in which:
     kw = cases[name]
     run = s.run(r, paths["circle"], 20.0, seed=0, **kw)
     m = run.metrics()
-    g = run.objective
+    g = run.position_error
     out = {k: m[k] for k in ("settled_mean_g", "settled_max_g", "max_g", "max_tilt_deg", "tipped", "max_wheel_lift", "max_slip", "max_lateral_speed", "torque_saturation", "ticks", "completed", "mean_solve_time")}
     tipk = np.argmax(run.tilt > np.radians(45)) if m["tipped"] else None
     out["tip_over_t"] = float(run.t[tipk]) if tipk is not None else None

@@ -416,7 +416,8 @@ class StepResult:
     def tip(self) -> _FloatArray: ...
     @property
     def objective(self) -> float:
-        """The objective the solver minimised at the new state (the same as `task_value`)."""
+        """The task value: the objective the solver minimised at the new state (the same as
+        `task_value`, and as Rust's `TickOutcome::objective`)."""
     @property
     def task_value(self) -> float:
         """The objective the solver minimised at the new state (the task's)."""
@@ -536,14 +537,15 @@ class Run:
     @property
     def error(self) -> _FloatArray: ...
     @property
-    def objective(self) -> _FloatArray:
-        """The tip position error per tick (n,), m, whatever the task (= `position_error`)."""
-    @property
     def position_error(self) -> _FloatArray:
-        """The tip position error ‖F(Θ) − x_r‖ per tick (n,), m, whatever the task."""
+        """The tip position error g = ‖F(Θ) − x_r‖ per tick (n,), m, whatever the task."""
     @property
     def task_value(self) -> _FloatArray:
-        """The objective the solver minimised per tick (n,): the task's value."""
+        """The objective the solver minimised per tick (n,): the task's value (as
+        `StepResult.objective`); `position_error` for the position task."""
+    @property
+    def objective(self) -> _FloatArray:
+        """Deprecated (DeprecationWarning): `position_error` under its old name."""
     @property
     def wheel_speeds(self) -> _FloatArray: ...
     @property

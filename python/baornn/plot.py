@@ -398,21 +398,21 @@ _G_FLOOR = 1e-12
 
 
 def _g_label(label, runs):
-    if any(np.min(r.objective, initial=np.inf) < _G_FLOOR for r in runs):
+    if any(np.min(r.position_error, initial=np.inf) < _G_FLOOR for r in runs):
         return f"{label[:-1]}; below {_G_FLOOR:g} drawn at {_G_FLOOR:g})"
     return label
 
 
 def tracking_error(run, title=None):
-    """Error components e = F(Θ) − x_r (eq. 21) and the objective g = ‖e‖ (log scale)."""
+    """Error components e = F(Θ) − x_r (eq. 21) and the position error g = ‖e‖ (log scale)."""
     fig = Figure(figsize=(9, 6), layout="constrained")
     ax_e, ax_g = fig.subplots(2, 1, sharex=True)
     for k in range(3):
         ax_e.plot(run.t, run.error[:, k] * 1e3, label=f"$e_{_XYZ[k]}$")
     ax_e.set_ylabel("error (mm)")
     ax_e.legend(fontsize=8, loc="upper right")
-    ax_g.semilogy(run.t, np.maximum(run.objective, _G_FLOOR), color="tab:purple")
-    ax_g.set_ylabel(_g_label("objective g = ‖e‖ (m)", [run]))
+    ax_g.semilogy(run.t, np.maximum(run.position_error, _G_FLOOR), color="tab:purple")
+    ax_g.set_ylabel(_g_label("position error g = ‖e‖ (m)", [run]))
     ax_g.set_xlabel("t (s)")
     fig.suptitle(title or f"{run.solver.upper()} on the {run.trajectory.kind}: tracking error")
     return fig
@@ -461,7 +461,7 @@ def tip_kinematics(run, title=None):
 
 
 def comparison(runs: Mapping[str, object] | Sequence[object], settle=2.0, title=None):
-    """Several runs on one trajectory: objective g over time (log scale), the XY paths, and
+    """Several runs on one trajectory: position error g over time (log scale), the XY paths, and
     the mean settled error components per run."""
     if not isinstance(runs, Mapping):
         runs = {f"{r.solver} (seed {r.seed})": r for r in runs}
@@ -478,7 +478,7 @@ def comparison(runs: Mapping[str, object] | Sequence[object], settle=2.0, title=
     width = 0.8 / len(names)
     for k, name in enumerate(names):
         run = runs[name]
-        ax_g.semilogy(run.t, np.maximum(run.objective, _G_FLOOR), label=name, linewidth=1)
+        ax_g.semilogy(run.t, np.maximum(run.position_error, _G_FLOOR), label=name, linewidth=1)
         _, _, tip = with_start(run)
         ax_xy.plot(tip[:, 0], tip[:, 1], label=name, linewidth=1)
         m = run.metrics(settle)
@@ -488,7 +488,7 @@ def comparison(runs: Mapping[str, object] | Sequence[object], settle=2.0, title=
                    width=width, label=name)
     ax_g.axvline(settle, color="gray", linestyle=":", linewidth=1)
     ax_g.set_xlabel("t (s)")
-    ax_g.set_ylabel(_g_label("objective g (m)", runs.values()))
+    ax_g.set_ylabel(_g_label("position error g (m)", runs.values()))
     ax_g.legend(fontsize=8)
     ax_xy.set_xlabel("x (m)")
     ax_xy.set_ylabel("y (m)")

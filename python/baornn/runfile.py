@@ -8,7 +8,8 @@
 
 The file is a NumPy .npz archive (no pickles: `numpy.load` reads it with
 `allow_pickle=False`): one array per per-tick quantity of the run (`t`, `states`, `tip`,
-`reference`, `error`, `objective`, `wheel_speeds`, ... as `Run` has them, stored exactly),
+`reference`, `error`, `position_error`, `task_value`, `wheel_speeds`, ... as `Run` has them,
+stored exactly),
 and `meta`, a JSON document with the solver, Ts, seed, wall time, the run's `params`, the
 metrics at the settling times asked, the obstacles to draw, the reference trajectory and the
 robot. The robot is both described for a reader (`robot`: the built-in iiwa14, or the URDF
@@ -31,12 +32,16 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from baornn._deprecated import run_objective
+
 FORMAT = "baornn-run"
-VERSION = 1
+#: 2: the position error is stored as `position_error` (version 1 called it `objective`,
+#: which `load_run` still reads), beside `task_value`.
+VERSION = 2
 
 #: The per-tick arrays a file may hold, in `Run`'s names; each is saved when the run has it.
 ARRAYS = (
-    "t", "states", "initial_state", "tip", "reference", "error", "objective",
+    "t", "states", "initial_state", "tip", "reference", "error", "position_error", "task_value",
     "wheel_speeds", "base_command", "rotation_error", "tip_rotation", "joint_velocities",
     "joint_acceleration", "wheel_acceleration", "base_acceleration", "evaluations",
     "clearance",
@@ -181,6 +186,11 @@ class SavedRun:
                 f"{sorted(self._metrics)} s, not {settle!r} (save it with settles=...)"
             ) from None
 
+    @property
+    def objective(self):
+        """Deprecated name of `position_error` (a `DeprecationWarning`)."""
+        return run_objective(self)
+
     def __len__(self) -> int:
         return len(self.t)
 
@@ -268,6 +278,8 @@ def load_run(path, *, robot=None) -> SavedRun:
             files = set(data.files)
             text = str(data["meta"]) if "meta" in files else None
             arrays = {name: data[name] for name in ARRAYS if name in files}
+            if "position_error" not in arrays and "objective" in files:
+                arrays["position_error"] = data["objective"]  # a version 1 file
     except FileNotFoundError:
         raise
     except (ValueError, OSError, AttributeError):

@@ -47,6 +47,7 @@ from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence
 from urllib.parse import urlsplit
 
 import baornn
+from baornn._deprecated import run_objective
 
 #: Seconds to wait for a scheduler to answer before giving up.
 CONNECT_TIMEOUT = 5.0
@@ -119,14 +120,14 @@ def summary(config: Mapping[str, Any], settle: float = 2.0) -> dict:
 
 class RunRecord:
     """A picklable copy of a `Run`, for results that come back from a worker process: its
-    arrays (`t`, `states`, `initial_state`, `tip`, `reference`, `error`, `objective`,
-    `wheel_speeds`, `evaluations`, and `clearance`, None without obstacles), `wall_time`,
+    arrays (`t`, `states`, `initial_state`, `tip`, `reference`, `error`, `position_error`,
+    `task_value`, `wheel_speeds`, `evaluations`, and `clearance`, None without obstacles), `wall_time`,
     `solver`, `ts`, `seed`, `params` (the task keywords and obstacles too), `robot`,
     `trajectory`, and `metrics(settle)` for the settling times given when it was made. It
     stands in for a `Run` in `baornn.plot`, `baornn.viz` and `baornn.animate`."""
 
-    ARRAYS = ("t", "states", "initial_state", "tip", "reference", "error", "objective",
-              "wheel_speeds", "evaluations", "clearance")
+    ARRAYS = ("t", "states", "initial_state", "tip", "reference", "error", "position_error",
+              "task_value", "wheel_speeds", "evaluations", "clearance")
 
     def __init__(self, run, settles: Sequence[float] = (2.0,)):
         for name in self.ARRAYS:
@@ -149,6 +150,11 @@ class RunRecord:
                 f"settle: this record holds the metrics for settle in {sorted(self._metrics)} "
                 f"s, not {settle!r}"
             ) from None
+
+    @property
+    def objective(self):
+        """Deprecated name of `position_error` (a `DeprecationWarning`)."""
+        return run_objective(self)
 
     def __len__(self) -> int:
         return len(self.t)

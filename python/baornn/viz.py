@@ -1,5 +1,5 @@
 """A run as a rerun recording: the robot, its footprint, the reference and the tip trail in
-3D on a timeline at the tick times, and the error, objective, joint velocities and wheel
+3D on a timeline at the tick times, and the error, position error, joint velocities and wheel
 speeds as plots. Needs the optional extra: `pip install 'baornn[viz]'` (rerun-sdk).
 
     python -m baornn view circle --solver baornn --save out/circle.rrd   # then: rerun out/circle.rrd
@@ -20,7 +20,7 @@ the arm base), `world/tip` and `world/tip/trail` (the tip and the path it drew s
 `world/reference/path` (the whole reference, static), `world/target/frame` (the target
 orientations of the run's trajectory, or those given), `world/obstacles/<i>` (the run's
 obstacles, or those given: every baornn shape, a half-space as a square of its plane); plots under
-`plots/`: `error/x|y|z` (m), `objective` (g, m), `joint_velocity/<joint>` (rad/s or m/s,
+`plots/`: `error/x|y|z` (m), `position_error` (g, m), `joint_velocity/<joint>` (rad/s or m/s,
 finite differences of the states) and `wheel_speed/left|right` (rad/s). Timelines: `time`
 (seconds, t = (k + 1)·ts) and `tick` (k), one point per tick.
 """
@@ -315,7 +315,7 @@ def log_run(run, rec=None, *, obstacles: Sequence[Any] | None = None, target_fra
     err = np.asarray(run.error)
     for j, axis in enumerate("xyz"):
         series(f"plots/error/{axis}", err[:, j], f"e_{axis} (m)")
-    series("plots/objective", run.objective, "g = ‖e‖ (m)")
+    series("plots/position_error", run.position_error, "g = ‖e‖ (m)")
     names = list(getattr(robot, "joint_names", [])) or [f"q{j + 1}" for j in range(robot.dof)]
     for j, (name, qd) in enumerate(zip(names, joint_velocities(run).T)):
         series(f"plots/joint_velocity/{name}", qd, f"{name} velocity")

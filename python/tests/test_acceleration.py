@@ -38,7 +38,7 @@ def test_a_step_target_is_reached_within_the_limits(robot, solver, iterations):
     dq = np.diff(np.vstack([np.zeros(robot.dof), run.joint_velocities]), axis=0)
     np.testing.assert_allclose(dq / TS, run.joint_acceleration, atol=1e-9)
     # And the arm gets there.
-    assert run.objective[-100:].mean() < 1e-2
+    assert run.position_error[-100:].mean() < 1e-2
     free = baornn.track(robot, path, **kw)
     assert np.abs(free.joint_acceleration).max() > 2 * A
 

@@ -13,7 +13,8 @@ import baornn
 
 DATA = Path(__file__).resolve().parents[2] / "crates" / "mm-kinematics" / "tests" / "data"
 
-RUN_FIELDS = ("t", "states", "tip", "reference", "error", "objective", "wheel_speeds", "evaluations")
+RUN_FIELDS = ("t", "states", "tip", "reference", "error", "position_error", "task_value",
+              "wheel_speeds", "evaluations")
 
 
 @pytest.fixture(scope="module")

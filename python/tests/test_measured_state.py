@@ -158,7 +158,7 @@ def test_tiago_closed_loop_with_measurement_noise(urdf_dir):
         r = c.step(path((k + 1) * 0.01), state=measured)
         assert tiago.within_limits(r.state)
         last = r.state
-        g[k] = r.objective
+        g[k] = r.position_error
     # The noise did push joints past their limits (hundreds of ticks), and each was admitted.
     assert past > 100
     settled = g[200:]

@@ -175,7 +175,7 @@ def test_every_solver_keeps_the_arm_out_of_the_table(capsuled, solver, kw):
     assert nearest <= RADIUS + MARGIN + 0.05, nearest
     if solver == "dls":
         above = (PATH(run.t)[:, 2] >= CENTER[2] + HALF[2] + 0.1) & (run.t >= 2.5)
-        g = run.objective[above]
+        g = run.position_error[above]
         assert len(g) > 150
         print(f"dls: mean g {g.mean():.4g} m where the target is clear of the table")
         assert g.mean() <= DLS_TRACKS, g.mean()

@@ -31,7 +31,8 @@ def test_run_position_error_is_the_objective_and_task_value_the_minimised(robot,
     run = baornn.track(robot, circle_down, duration=0.3, solver="dls", iterations=2,
                        task="pose")
     e = np.linalg.norm(run.tip - run.reference, axis=1)
-    assert np.array_equal(run.position_error, run.objective)
+    with pytest.warns(DeprecationWarning, match=r"Run\.objective is deprecated.*position_error"):
+        assert np.array_equal(run.position_error, run.objective)
     np.testing.assert_allclose(run.position_error, e, rtol=0, atol=1e-12)
     # The pose task adds the weighted rotation error: the value it minimised is larger.
     w = run.params["rotation_weight"]
@@ -110,3 +111,37 @@ def test_one_solver_list():
         assert module.SOLVERS == tuple(baornn.SOLVERS), module.__name__
     sim_table = pytest.importorskip("baornn.sim.table")
     assert sim_table.SOLVERS == tuple(baornn.SOLVERS)
+
+
+def test_every_run_kind_keeps_objective_as_a_deprecated_position_error(robot, tmp_path):
+    from baornn import sweeps
+
+    run = baornn.track(robot, baornn.paper_trajectories()["circle"], duration=0.1,
+                       solver="dls")
+    record = sweeps.RunRecord(run)
+    saved = baornn.load_run(baornn.save_run(run, tmp_path / "run.npz"))
+    for r in (record, saved):
+        np.testing.assert_array_equal(r.position_error, run.position_error)
+        np.testing.assert_array_equal(r.task_value, run.task_value)
+        with pytest.warns(DeprecationWarning, match=f"{type(r).__name__}.objective.*position_error"):
+            np.testing.assert_array_equal(r.objective, run.position_error)
+
+
+def test_a_version_1_run_file_loads_its_objective_as_the_position_error(robot, tmp_path):
+    import json
+
+    run = baornn.track(robot, baornn.paper_trajectories()["circle"], duration=0.1,
+                       solver="dls")
+    path = baornn.save_run(run, tmp_path / "new.npz")
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}
+    # A file as version 1 wrote it: the position error under "objective", no task value.
+    meta = json.loads(str(arrays.pop("meta")))
+    meta["version"] = 1
+    arrays["objective"] = arrays.pop("position_error")
+    del arrays["task_value"]
+    old = tmp_path / "old.npz"
+    np.savez(old, meta=np.array(json.dumps(meta)), **arrays)
+    saved = baornn.load_run(old)
+    np.testing.assert_array_equal(saved.position_error, run.position_error)
+    assert not hasattr(saved, "task_value")

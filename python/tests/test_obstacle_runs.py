@@ -204,7 +204,7 @@ def test_dls_velocity_damper_is_set_from_python(robot, circle):
     for run in (damped, halving):
         assert run.clearance.min() >= MARGIN - 1e-12
     settled = slice(200, None)
-    assert damped.objective[settled].mean() < 0.5 * halving.objective[settled].mean()
+    assert damped.position_error[settled].mean() < 0.5 * halving.position_error[settled].mean()
     gentle = baornn.track(robot, circle, damper_gain=0.1, **kw)
     assert gentle.params["damper_gain"] == 0.1
     assert not np.array_equal(gentle.states, damped.states)

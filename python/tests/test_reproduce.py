@@ -102,7 +102,7 @@ def test_dls_row_is_its_one_run_and_any_seed_gives_it(quick):
     runs = [baornn.track(robot, rectangle, duration=4.0, solver="dls", seed=s, preset="paper")
             for s in (0, 12345)]
     np.testing.assert_array_equal(runs[0].states, runs[1].states)
-    np.testing.assert_array_equal(runs[0].objective, runs[1].objective)
+    np.testing.assert_array_equal(runs[0].position_error, runs[1].position_error)
     mine = runs[0].metrics(2.0)
     theirs = [r for r in data["runs"] if (r["trajectory"], r["solver"]) == ("rectangle", "dls")]
     assert len(theirs) == 1 and theirs[0]["seed"] == 0
@@ -160,11 +160,11 @@ def test_log_axes_say_when_g_is_floored(robot):
     rectangle = baornn.paper_trajectories()["rectangle"]
     dls = baornn.track(robot, rectangle, duration=1.0, solver="dls", iterations=8)
     other = baornn.track(robot, rectangle, duration=1.0)
-    assert dls.objective.min() < 1e-12 < other.objective.min()
+    assert dls.position_error.min() < 1e-12 < other.position_error.min()
     assert "below 1e-12 drawn at 1e-12" in plot.comparison([dls, other]).axes[0].get_ylabel()
     assert "below" in plot.tracking_error(dls).axes[1].get_ylabel()
-    assert plot.comparison([other]).axes[0].get_ylabel() == "objective g (m)"
-    assert plot.tracking_error(other).axes[1].get_ylabel() == "objective g = ‖e‖ (m)"
+    assert plot.comparison([other]).axes[0].get_ylabel() == "position error g (m)"
+    assert plot.tracking_error(other).axes[1].get_ylabel() == "position error g = ‖e‖ (m)"
 
 
 def test_finite_differences_are_exact_for_a_quadratic():

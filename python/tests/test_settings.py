@@ -33,7 +33,7 @@ def circle():
 
 
 def same_run(a, b):
-    for name in ("states", "tip", "objective", "task_value", "base_command", "evaluations"):
+    for name in ("states", "tip", "position_error", "task_value", "base_command", "evaluations"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert a.params == b.params
     assert a.solver == b.solver

@@ -191,7 +191,7 @@ def test_sim_run_mirrors_track_run(circle_runs):
     run = circle_runs["dls"]
     kinematic = baornn.track(baornn.iiwa14(), baornn.paper_trajectories()["circle"], 0.1,
                              solver="dls")
-    for name in ("t", "states", "initial_state", "tip", "reference", "error", "objective",
+    for name in ("t", "states", "initial_state", "tip", "reference", "error", "position_error",
                  "wheel_speeds", "base_command", "rotation_error", "tip_rotation",
                  "joint_velocities", "joint_acceleration", "wheel_acceleration",
                  "base_acceleration", "status", "evaluations", "wall_time", "solver", "ts",

@@ -30,7 +30,7 @@ URDF = """<robot name="two">
 
 
 def _same_runs(a, b):
-    for name in ("states", "tip", "objective", "wheel_speeds", "evaluations"):
+    for name in ("states", "tip", "position_error", "wheel_speeds", "evaluations"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
 
 

@@ -28,14 +28,14 @@ def settled(values, ts=0.01, settle=2.0):
 def test_dls_tracks_the_pose_with_the_tool_down(robot, circle_down):
     run = baornn.track(robot, circle_down, solver="dls", iterations=2, task="pose",
                        posture=NOMINAL, posture_weight=0.05)
-    assert settled(run.objective).mean() <= 1e-4
+    assert settled(run.position_error).mean() <= 1e-4
     assert settled(run.rotation_error).mean() <= 1e-3
-    assert run.tip_rotation.shape == (len(run.objective), 3, 3)
+    assert run.tip_rotation.shape == (len(run.position_error), 3, 3)
     # rotation_error is the angle of R_targetᵀR, recomputed here from tip_rotation.
     rel = np.einsum("ji,njk->nik", DOWN, run.tip_rotation)
     angle = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
     np.testing.assert_allclose(angle[-500:], run.rotation_error[-500:], atol=1e-7)
-    assert run.joint_velocities.shape == (len(run.objective), 7)
+    assert run.joint_velocities.shape == (len(run.position_error), 7)
     assert set(run.status) <= {"converged", "improved", "no_progress"}
 
 
@@ -56,7 +56,7 @@ def test_position_task_with_default_weights_is_the_old_objective(robot):
                      task="position", rotation_weight=3.0)
     np.testing.assert_array_equal(a.states, b.states)
     np.testing.assert_array_equal(a.states, c.states)
-    np.testing.assert_array_equal(a.objective, c.objective)
+    np.testing.assert_array_equal(a.position_error, c.position_error)
 
 
 #: Every KICK ticks the measured cart jumps 2 cm along x (a wheel slip): further than the

@@ -62,7 +62,8 @@ def test_same_seed_same_run(robot, paths, kw):
     a = baornn.track(robot, paths["rhodonea"], duration=1.0, seed=11, **kw)
     b = baornn.track(robot, paths["rhodonea"], duration=1.0, seed=11, **kw)
     c = baornn.track(robot, paths["rhodonea"], duration=1.0, seed=12, **kw)
-    for name in ["states", "tip", "reference", "error", "objective", "wheel_speeds", "evaluations"]:
+    for name in ["states", "tip", "reference", "error", "position_error", "task_value",
+                 "wheel_speeds", "evaluations"]:
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
     if kw["solver"] == "dls":
         # DLS draws no random numbers: the seed changes nothing.
@@ -81,7 +82,7 @@ def test_python_step_loop_equals_track(robot, paths, kw, preset):
     steps = [ctl.step(traj((k + 1) * ts)) for k in range(len(run))]
     assert len(run) == 80
     np.testing.assert_array_equal(np.array([s.state for s in steps]), run.states)
-    np.testing.assert_array_equal(np.array([s.objective for s in steps]), run.objective)
+    np.testing.assert_array_equal(np.array([s.position_error for s in steps]), run.position_error)
     np.testing.assert_array_equal(np.array([s.wheel_speeds for s in steps]), run.wheel_speeds)
     np.testing.assert_array_equal(np.array([s.evaluations for s in steps]), run.evaluations)
     np.testing.assert_array_equal(np.array([s.tip for s in steps]), run.tip)
@@ -124,7 +125,7 @@ def test_every_state_is_feasible(robot, paths, kw, name):
     # most of the metre or so to the path.
     assert np.abs(run.wheel_speeds).max() > 1.0
     assert np.linalg.norm(run.states[-1, :2]) > 0.02
-    assert run.objective[-1] < run.objective[0] / 10
+    assert run.position_error[-1] < run.position_error[0] / 10
 
 
 @pytest.mark.parametrize("kw", SOLVERS)
@@ -144,8 +145,8 @@ def test_tracking_converges_and_metrics_agree(robot, paths):
     m = run.metrics(settle=2.0)
     settled = run.t >= 2.0 - 1e-9
     assert m["ticks"] == 600 and m["settled_ticks"] == int(settled.sum())
-    assert m["mean_g"] == pytest.approx(run.objective.mean(), rel=1e-12)
-    assert m["settled_mean_g"] == pytest.approx(run.objective[settled].mean(), rel=1e-12)
+    assert m["mean_g"] == pytest.approx(run.position_error.mean(), rel=1e-12)
+    assert m["settled_mean_g"] == pytest.approx(run.position_error[settled].mean(), rel=1e-12)
     abs_e = np.abs(run.error[settled]).mean(axis=0)
     np.testing.assert_allclose(
         [m["settled_mean_ex"], m["settled_mean_ey"], m["settled_mean_ez"]], abs_e, rtol=1e-12

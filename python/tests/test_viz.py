@@ -60,7 +60,7 @@ def test_the_recording_loads_with_trail_and_reference_at_every_tick(recording):
                        seed=0, preset="paper")
     times = {round(t * 1e9) for t in run.t}
     for name in ("/world/tip/trail", "/world/reference/trail", "/world/tip", "/world/target",
-                 "/world/robot/arm", "/world/robot/footprint", "/plots/objective",
+                 "/world/robot/arm", "/world/robot/footprint", "/plots/position_error",
                  "/plots/error/x", "/plots/wheel_speed/left",
                  "/plots/joint_velocity/iiwa_joint_4"):
         assert name in entities, sorted(entities)
@@ -79,14 +79,14 @@ def test_the_recording_holds_the_runs_numbers(recording):
                        seed=0, preset="paper")
     values = {}
     for chunk in RrdReader(path).stream():
-        if chunk.entity_path in ("/plots/objective", "/world/tip") and not chunk.is_static:
+        if chunk.entity_path in ("/plots/position_error", "/world/tip") and not chunk.is_static:
             batch = chunk.to_record_batch()
             col = next(n for n in batch.schema.names if n.endswith(("scalars", "positions")))
             ticks = batch.column("tick").to_pylist()
             for k, v in zip(ticks, batch.column(col).to_pylist()):
                 values.setdefault(chunk.entity_path, {})[k] = v
-    g = [values["/plots/objective"][k][0] for k in range(len(run))]
-    np.testing.assert_array_equal(g, run.objective)
+    g = [values["/plots/position_error"][k][0] for k in range(len(run))]
+    np.testing.assert_array_equal(g, run.position_error)
     tip = np.array([values["/world/tip"][k][0] for k in range(len(run))])
     # Positions are stored as float32.
     np.testing.assert_allclose(tip, run.tip, atol=1e-6)

@@ -145,23 +145,31 @@ impl PyRun {
         self.vec3_column(py, |r| r.error)
     }
 
-    /// The tip position error g = ‖e‖ per tick (n,), metres, whatever the task: the paper's
-    /// objective and the same as `position_error`; the objective of a pose or axis task is
-    /// `task_value`.
+    /// The tip position error g = ‖F(Θ) − x_r‖ per tick (n,), metres, whatever the task: the
+    /// paper's g, what Table 1 averages. The objective of a pose or axis task is `task_value`.
     #[getter]
-    fn objective<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+    fn position_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let v: Vec<f64> = self.records.iter().map(|r| r.position_error).collect();
         PyArray1::from_vec(py, v)
     }
 
-    /// The tip position error ‖F(Θ) − x_r‖ per tick (n,), metres, whatever the task.
+    /// Deprecated name of `position_error` (a `DeprecationWarning`): it read as the task's
+    /// objective, which `task_value` is.
     #[getter]
-    fn position_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.objective(py)
+    fn objective<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        PyErr::warn(
+            py,
+            &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(),
+            c"Run.objective is deprecated: it is the tip position error, use Run.position_error \
+              (Run.task_value is the value of the task's objective)",
+            1,
+        )?;
+        Ok(self.position_error(py))
     }
 
-    /// The value of the objective the solver minimised per tick (n,): the task's (position,
-    /// pose or axis, with its posture and base terms); equal to `position_error` for the
+    /// The task value per tick (n,): the objective the solver minimised (the task's:
+    /// position, pose or axis, with its posture and base terms), as `StepResult.objective`
+    /// and `StepResult.task_value` give it for one tick; equal to `position_error` for the
     /// position task without posture or base terms.
     #[getter]
     fn task_value<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

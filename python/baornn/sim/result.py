@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from baornn._deprecated import run_objective
+
 # A joint whose actuator torque is within this fraction of its limit counts as saturated
 # (the sum of the servos is clamped onto the limit, so saturated torques equal it).
 SATURATION = 1.0 - 1e-6
@@ -18,10 +20,11 @@ class SimRun:
     """Tick k ends at t[k] = (k + 1) ts. Metres, radians, seconds, N m.
 
     As `baornn.Run`: t, states (measured at the end of each tick), initial_state, tip (the
-    simulated tip), reference, error (tip - reference), objective (|error|), rotation_error,
-    tip_rotation, joint_velocities and base_command (the commands), wheel_speeds (differential
-    drive), status, evaluations, wall_time (the controller's time, all ticks), solver, ts,
-    seed, trajectory, robot, params, clearance (the controller's, None without obstacles).
+    simulated tip), reference, error (tip - reference), position_error (|error|; `objective`
+    is its deprecated name), rotation_error, tip_rotation, joint_velocities and base_command
+    (the commands), wheel_speeds (differential drive), status, evaluations, wall_time (the
+    controller's time, all ticks), solver, ts, seed, trajectory, robot, params, clearance (the
+    controller's, None without obstacles).
 
     Physics: commanded_states (each tick's new state), measured_velocities (joints, end of
     tick), joint_torque (end of tick, (n, m)), torque_ratio (largest |torque| / limit within
@@ -79,8 +82,14 @@ class SimRun:
         return self.tip - self.reference
 
     @property
-    def objective(self) -> np.ndarray:
+    def position_error(self) -> np.ndarray:
+        """|tip - reference| per tick (n,), m: the paper's g, what `metrics` averages."""
         return np.linalg.norm(self.error, axis=1)
+
+    @property
+    def objective(self) -> np.ndarray:
+        """Deprecated name of `position_error` (a `DeprecationWarning`)."""
+        return run_objective(self)
 
     @property
     def wall_time(self) -> float:
@@ -125,7 +134,7 @@ class SimRun:
             raise ValueError(f"settle: must be >= 0, got {settle}")
         out = {"solver": self.solver, "trajectory": self.trajectory.kind, "seed": self.seed,
                "settle": settle, "arm_mode": self.arm_mode}
-        g, e = self.objective, np.abs(self.error)
+        g, e = self.position_error, np.abs(self.error)
         settled = self.t >= settle - 1e-9
         for prefix, mask in (("", np.ones(len(g), bool)), ("settled_", settled)):
             out[prefix + "ticks"] = int(mask.sum())
