@@ -1,28 +1,26 @@
 //! `MobileManipulator`: the kinematic model, wrapping `mm_kinematics::MobileManipulator<16>`
-//! (its bases are in `base.rs`).
+//! (its bases are in `base.rs`), and `clearance`. Its parts: `urdf` (`from_urdf`), `builtin`
+//! (`iiwa14`), `shapes` (editing its collision model) and `pickle`.
 
-use std::path::PathBuf;
+mod builtin;
+mod pickle;
+mod shapes;
+mod urdf;
 
-use mm_kinematics::{
-    Base, BaseKind, BaseOptions, DiffDriveCart, MobileManipulator, RigidTransform, RobotState,
-    SerialChain, UrdfRobot,
-};
+use mm_kinematics::{Base, MobileManipulator, RigidTransform, RobotState, SerialChain};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyString, PyTuple};
+use pyo3::types::PyTuple;
 
-use crate::args::{array1, array2, finite, read_vector, type_error, value_error};
-use crate::base::{base_object, read_base, read_transform, PyDiffDriveCart};
+use crate::args::{array1, array2, finite, read_vector, value_error};
+use crate::base::{base_object, read_transform, PyDiffDriveCart};
 use crate::batch::{forward_many, forward_pose_many, read_states, States};
-use crate::collision::{
-    model_error, read_gap, read_replacements, replacements_object, shape_object, RobotCollision,
-};
+use crate::collision::{shape_object, RobotCollision};
 pub use crate::convert::CAPACITY;
 use crate::convert::{flat_state, read_state};
-use crate::obstacles::SHAPE_CAPACITY;
-use crate::UrdfError;
-use mm_kinematics::collision::{Body, LinkGeometry};
+pub use builtin::iiwa14;
+use pickle::RobotSource;
 
 /// How far (rad or m) a measured joint may be past a limit by default and still be accepted,
 /// clamped onto it (encoder noise); a joint further out is an error (`state_tolerance=`
@@ -56,24 +54,6 @@ pub struct PyMobileManipulator {
     /// How many of `frames`, from the first, are the links of the chain itself (the base
     /// link, then each link from it to the tip); the others are fixed to one of them.
     pub(crate) chain_links: usize,
-}
-
-/// The description a robot was built from: what `__reduce__` hands to the unpickler.
-#[derive(Clone)]
-pub(crate) enum RobotSource {
-    /// `iiwa14(base=..., mount=...)`.
-    Iiwa14 { base: Base, mount: RigidTransform },
-    /// `from_urdf` on the URDF text itself, so that a worker without the file rebuilds the
-    /// same robot.
-    Urdf {
-        xml: String,
-        tip_link: String,
-        base_link: Option<String>,
-        options: BaseOptions,
-        replace: Option<Base>,
-    },
-    /// A URDF file that could not be read back after loading; pickling says so.
-    Unreadable(String),
 }
 
 impl PyMobileManipulator {
@@ -132,110 +112,6 @@ impl PyMobileManipulator {
     }
 }
 
-enum UrdfSource {
-    File(PathBuf),
-    Xml(String),
-}
-
-/// The built-in iiwa14's frames by their URDF names: "base" (the base frame), "iiwa_link_0"
-/// (the arm base), "iiwa_link_1".."iiwa_link_7" (after each joint) and "iiwa_link_ee" (the
-/// flange).
-fn iiwa14_frames(
-    chain: &SerialChain<CAPACITY>,
-    mount: &RigidTransform,
-) -> Vec<(String, usize, RigidTransform)> {
-    let mut frames = vec![
-        ("base".to_owned(), 0, RigidTransform::IDENTITY),
-        ("iiwa_link_0".to_owned(), 0, *mount),
-    ];
-    for k in 1..=chain.dof() {
-        frames.push((format!("iiwa_link_{k}"), k, RigidTransform::IDENTITY));
-    }
-    frames.push(("iiwa_link_ee".to_owned(), chain.dof(), *chain.tip_frame()));
-    frames
-}
-
-fn base_kind_name(kind: BaseKind) -> &'static str {
-    match kind {
-        BaseKind::Auto => "auto",
-        BaseKind::Fixed => "fixed",
-        BaseKind::DiffDrive => "diff_drive",
-        BaseKind::Omni => "omni",
-    }
-}
-
-/// What `from_urdf` asks of the file's base: its kind and the values that replace the file's.
-struct UrdfBaseArgs {
-    options: BaseOptions,
-    /// A base object given instead of a kind: it replaces the file's base.
-    replace: Option<Base>,
-}
-
-/// The one place that touches the URDF loader, so that its error text reaches Python whole.
-fn load_urdf(
-    source: &UrdfSource,
-    tip: &str,
-    base_link: Option<&str>,
-    args: &UrdfBaseArgs,
-) -> Result<PyMobileManipulator, String> {
-    let parsed = match source {
-        UrdfSource::File(path) => {
-            UrdfRobot::<CAPACITY>::from_file(path, tip, base_link, &args.options)
-        }
-        UrdfSource::Xml(xml) => UrdfRobot::<CAPACITY>::from_str(xml, tip, base_link, &args.options),
-    }
-    .map_err(|e| e.to_string())?;
-    let inner = match args.replace {
-        Some(base) => parsed.to_robot_on(base),
-        None => parsed.to_robot(),
-    }
-    .map_err(|e| e.to_string())?;
-    // Chain frame k of a URDF link is the frame after its k-th movable joint; frame 0 is the
-    // base link. `LinkPoses` numbers the same frames, with 0 the arm base (base ∘ mount).
-    let frames: Vec<(String, usize, RigidTransform)> = parsed
-        .links
-        .iter()
-        .map(|l| (l.name.clone(), l.frame, l.offset))
-        .collect();
-    let source = match source {
-        UrdfSource::Xml(xml) => Ok(xml.clone()),
-        UrdfSource::File(path) => std::fs::read_to_string(path)
-            .map_err(|e| format!("{} could not be read back: {e}", path.display())),
-    };
-    let source = match source {
-        Ok(xml) => RobotSource::Urdf {
-            xml,
-            tip_link: tip.to_owned(),
-            base_link: base_link.map(str::to_owned),
-            options: args.options,
-            replace: args.replace,
-        },
-        Err(why) => RobotSource::Unreadable(why),
-    };
-    let file = parsed.collision_shapes().map_err(|e| e.to_string())?;
-    let collision = RobotCollision::from_file(
-        inner.dof(),
-        &frames,
-        file.shapes,
-        file.links_without_collision,
-    )
-    .map_err(|e| e.to_string())?;
-    // `links` lists the chain's links first, from the base link to the tip.
-    let chain_links = parsed
-        .link(&parsed.tip_link)
-        .map_or(parsed.links.len(), |i| i + 1);
-    Ok(PyMobileManipulator {
-        inner,
-        joint_names: parsed.joint_names,
-        frames,
-        source,
-        tool: None,
-        collision,
-        base_note: parsed.base_note.as_ref().map(ToString::to_string),
-        chain_links,
-    })
-}
-
 fn vec3(v: Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
@@ -271,72 +147,18 @@ impl PyMobileManipulator {
         max_wheel_speed: Option<f64>,
         max_body_velocity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let max_body_velocity = match max_body_velocity.filter(|v| !v.is_none()) {
-            None => None,
-            Some(v) => {
-                let mut limits = [0.0; 3];
-                read_vector(v, "max_body_velocity", &mut limits)?;
-                Some(limits)
-            }
-        };
-        let mut options = BaseOptions {
+        urdf::from_urdf(
+            py,
+            path_or_xml,
+            tip_link,
+            base_link,
+            base,
             wheel_radius,
             half_track,
             offset,
             max_wheel_speed,
             max_body_velocity,
-            ..BaseOptions::default()
-        };
-        let mut replace = None;
-        match base.filter(|b| !b.is_none()) {
-            None => {}
-            Some(b) => {
-                if let Ok(kind) = b.cast::<PyString>() {
-                    let kind = kind.to_cow()?;
-                    options.kind = kind.parse::<BaseKind>().map_err(|_| {
-                        value_error(
-                            "base",
-                            format!(
-                                "expected \"auto\", \"fixed\", \"diff_drive\", \"omni\" or a base object, got {kind:?}"
-                            ),
-                        )
-                    })?;
-                } else {
-                    replace = Some(read_base(b)?);
-                    options.kind = BaseKind::Fixed;
-                }
-            }
-        }
-        let source = if let Ok(s) = path_or_xml.cast::<PyString>() {
-            let s = s.to_cow()?;
-            if s.trim_start().starts_with('<') {
-                UrdfSource::Xml(s.into_owned())
-            } else {
-                UrdfSource::File(PathBuf::from(&*s))
-            }
-        } else {
-            let path: PathBuf = path_or_xml.extract().map_err(|_| {
-                type_error(
-                    "path_or_xml",
-                    "expected a str (path or URDF XML) or an os.PathLike",
-                )
-            })?;
-            UrdfSource::File(path)
-        };
-        let robot = load_urdf(
-            &source,
-            tip_link,
-            base_link,
-            &UrdfBaseArgs { options, replace },
         )
-        .map_err(UrdfError::new_err)?;
-        if let Some(note) = &robot.base_note {
-            let category = py.get_type::<crate::BaseDetectionWarning>();
-            let message = std::ffi::CString::new(note.as_str())
-                .unwrap_or_else(|_| c"base=\"auto\" gave a fixed base".to_owned());
-            PyErr::warn(py, &category, &message, 1)?;
-        }
-        Ok(robot)
     }
 
     /// Why `base="auto"` gave this robot a fixed base although its file has continuous
@@ -450,20 +272,7 @@ impl PyMobileManipulator {
         shapes: &Bound<'_, PyAny>,
         self_collision: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let replace = read_replacements(shapes)?;
-        let gap = match self_collision.filter(|g| !g.is_none()) {
-            None => self.collision.gap,
-            Some(g) => read_gap(g)?,
-        };
-        let iiwa14 = matches!(self.source, RobotSource::Iiwa14 { .. });
-        let collision = self
-            .collision
-            .replaced(self.inner.dof(), &self.frames, iiwa14, replace, gap)
-            .map_err(|e| model_error("shapes", e))?;
-        Ok(Self {
-            collision,
-            ..self.clone()
-        })
+        shapes::with_collision_shapes(self, shapes, self_collision)
     }
 
     /// The same robot with a capsule along each segment of the chain between joint
@@ -478,109 +287,7 @@ impl PyMobileManipulator {
     /// a model beyond 64 shapes; the robot is unchanged.
     #[pyo3(signature = (radius))]
     fn with_chain_capsules(&self, radius: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let m = self.inner.dof();
-        let radii: Vec<Option<f64>> = if let Ok(r) = radius.extract::<f64>() {
-            vec![Some(r); m + 1]
-        } else if radius.is_instance_of::<PyString>() {
-            return Err(type_error(
-                "radius",
-                "expected a float or a sequence, got str",
-            ));
-        } else {
-            let items: Vec<Bound<'_, PyAny>> = radius
-                .try_iter()
-                .map_err(|_| {
-                    type_error(
-                        "radius",
-                        "expected a float or a sequence of m + 1 floats (None: no capsule)",
-                    )
-                })?
-                .collect::<PyResult<_>>()?;
-            if items.len() != m + 1 {
-                return Err(value_error(
-                    "radius",
-                    format!(
-                        "expected one value or {} (one per segment: base to joint 1, ..., \
-                         joint {m} to the tip), got {}",
-                        m + 1,
-                        items.len()
-                    ),
-                ));
-            }
-            items
-                .iter()
-                .map(|r| {
-                    if r.is_none() {
-                        Ok(None)
-                    } else {
-                        r.extract::<f64>()
-                            .map(Some)
-                            .map_err(|_| type_error("radius", "expected floats or None"))
-                    }
-                })
-                .collect::<PyResult<_>>()?
-        };
-        let model = self
-            .inner
-            .chain_capsules::<SHAPE_CAPACITY>(|k| radii.get(k).copied().flatten())
-            .map_err(|e| value_error("radius", e))?;
-        // The link each chain frame is: the first frame of the chain's links on it with no
-        // offset (the base link for frame 0, the child of joint k for frame k).
-        let chain = &self.frames[..self.chain_links.min(self.frames.len())];
-        let link_of = |k: usize| {
-            chain
-                .iter()
-                .find(|(_, frame, offset)| *frame == k && *offset == RigidTransform::IDENTITY)
-                .map(|(name, _, _)| name.clone())
-        };
-        let mut replace: Vec<(String, Vec<LinkGeometry>)> = Vec::new();
-        for shape in model.shapes() {
-            let k = match shape.body {
-                Body::Cart => 0,
-                Body::Link(k) => k,
-                Body::Tip => m,
-            };
-            let link = link_of(k).ok_or_else(|| {
-                value_error(
-                    "radius",
-                    format!("chain frame {k} has no link to carry its capsule"),
-                )
-            })?;
-            match replace.iter_mut().find(|(name, _)| *name == link) {
-                Some((_, shapes)) => shapes.push(shape.geometry),
-                None => {
-                    let mut shapes: Vec<LinkGeometry> = self
-                        .collision
-                        .shapes
-                        .iter()
-                        .filter(|(name, _)| *name == link)
-                        .map(|(_, g)| *g)
-                        .collect();
-                    shapes.push(shape.geometry);
-                    replace.push((link, shapes));
-                }
-            }
-        }
-        // The chain's other links on a covered frame have no shape of their own (they are
-        // mesh-only): an empty replacement keeps it so and takes them off the list.
-        let covered: Vec<usize> = (0..=m).filter(|k| radii[*k].is_some()).collect();
-        for (name, frame, _) in chain {
-            if covered.contains(frame)
-                && self.collision.without.contains(name)
-                && !replace.iter().any(|(link, _)| link == name)
-            {
-                replace.push((name.clone(), Vec::new()));
-            }
-        }
-        let iiwa14 = matches!(self.source, RobotSource::Iiwa14 { .. });
-        let collision = self
-            .collision
-            .replaced(m, &self.frames, iiwa14, replace, self.collision.gap)
-            .map_err(|e| model_error("radius", e))?;
-        Ok(Self {
-            collision,
-            ..self.clone()
-        })
+        shapes::with_chain_capsules(self, radius)
     }
 
     /// Number of arm joints m (the state has m + 3 entries).
@@ -844,79 +551,7 @@ impl PyMobileManipulator {
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
-        let me = slf.get();
-        let rebuild = py.import("baornn._pickle")?.getattr("rebuild_robot")?;
-        let matrix = |t: &RigidTransform| -> Vec<Vec<f64>> {
-            let (r, p) = (&t.rotation, &t.translation);
-            let mut rows: Vec<Vec<f64>> = (0..3)
-                .map(|i| vec![r[(i, 0)], r[(i, 1)], r[(i, 2)], p[i]])
-                .collect();
-            rows.push(vec![0.0, 0.0, 0.0, 1.0]);
-            rows
-        };
-        let tool = me.tool.as_ref().map(matrix);
-        // The shapes `with_collision_shapes` set and the self-collision gap (0: none).
-        let collision = match &me.collision.replaced {
-            None => None,
-            Some(replaced) => Some((
-                replacements_object(py, replaced)?,
-                me.collision.gap.unwrap_or(0),
-            )),
-        };
-        let args = match &me.source {
-            RobotSource::Iiwa14 { base, mount } => (
-                "iiwa14",
-                base_object(py, base)?,
-                matrix(mount),
-                tool,
-                collision,
-            )
-                .into_pyobject(py)?,
-            RobotSource::Urdf {
-                xml,
-                tip_link,
-                base_link,
-                options,
-                replace,
-            } => {
-                let base: Py<PyAny> = match replace {
-                    Some(b) => base_object(py, b)?,
-                    None => base_kind_name(options.kind)
-                        .into_pyobject(py)?
-                        .into_any()
-                        .unbind(),
-                };
-                let overrides = pyo3::types::PyDict::new(py);
-                overrides.set_item("wheel_radius", options.wheel_radius)?;
-                overrides.set_item("half_track", options.half_track)?;
-                overrides.set_item("offset", options.offset)?;
-                overrides.set_item("max_wheel_speed", options.max_wheel_speed)?;
-                overrides.set_item(
-                    "max_body_velocity",
-                    options.max_body_velocity.map(|[a, b, c]| (a, b, c)),
-                )?;
-                (
-                    "urdf",
-                    (
-                        xml.as_str(),
-                        tip_link.as_str(),
-                        base_link.as_deref(),
-                        base,
-                        overrides,
-                    ),
-                    tool,
-                    collision,
-                )
-                    .into_pyobject(py)?
-            }
-            RobotSource::Unreadable(why) => {
-                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
-                    "this MobileManipulator cannot be pickled: its URDF {why}"
-                )))
-            }
-        };
-        Ok((rebuild, PyTuple::new(py, [args])?))
+        pickle::reduce(slf)
     }
 
     fn __repr__(&self) -> String {
@@ -942,63 +577,6 @@ fn homogeneous(
         .flat_map(|r| (0..4).map(move |c| m[(r, c)]))
         .collect();
     array2(py, 4, 4, flat)
-}
-
-/// The `(base, mount)` of `cart=`, `base=` and `mount=` arguments: a cart is mounted at its
-/// own mount (height L, offset, yaw) unless `mount` is given; a fixed or omnidirectional base
-/// at `mount` (the identity if None); neither: the default cart.
-fn base_and_mount(
-    cart: Option<&Bound<'_, PyDiffDriveCart>>,
-    base: Option<&Bound<'_, PyAny>>,
-    mount: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(Base, RigidTransform)> {
-    let base = match (cart, base.filter(|b| !b.is_none())) {
-        (Some(_), Some(_)) => {
-            return Err(type_error(
-                "base",
-                "give the cart either as cart= or as base=, not both",
-            ))
-        }
-        (Some(c), None) => Base::DiffDrive(c.get().inner),
-        (None, Some(b)) => read_base(b)?,
-        (None, None) => Base::DiffDrive(DiffDriveCart::default()),
-    };
-    let mount = match mount.filter(|m| !m.is_none()) {
-        Some(m) => read_transform(m, "mount")?,
-        None => match &base {
-            Base::DiffDrive(c) => c.mount_transform(),
-            _ => RigidTransform::IDENTITY,
-        },
-    };
-    Ok((base, mount))
-}
-
-/// The KUKA LBR iiwa 14 R820 (base → flange) on `cart` (the default cart if None:
-/// r = 0.1 m, R = 0.25 m, L = 0.4 m, d = 0, phi_max = 10 rad/s), or on `base` (a
-/// `FixedBase`, `OmniBase` or `DiffDriveCart`) at `mount`, a 4×4 transform from the base
-/// frame to the arm's base (default: the cart's own mount, or the identity).
-#[pyfunction]
-#[pyo3(signature = (cart=None, base=None, mount=None))]
-pub fn iiwa14(
-    cart: Option<&Bound<'_, PyDiffDriveCart>>,
-    base: Option<&Bound<'_, PyAny>>,
-    mount: Option<&Bound<'_, PyAny>>,
-) -> PyResult<PyMobileManipulator> {
-    let (base, mount) = base_and_mount(cart, base, mount)?;
-    let chain = mm_kinematics::iiwa14_chain::<CAPACITY>();
-    let frames = iiwa14_frames(&chain, &mount);
-    let source = RobotSource::Iiwa14 { base, mount };
-    PyMobileManipulator::from_chain(
-        base,
-        mount,
-        chain,
-        mm_kinematics::IIWA14_JOINT_NAMES
-            .iter()
-            .map(|s| (*s).to_owned())
-            .collect(),
-        frames,
-        source,
-    )
 }
 
 /// The smallest signed distance (m) between the robot's collision shapes at `state` and the
