@@ -110,9 +110,9 @@ fn main() {
                 "| `{id}` | {} | {} | {:.3} mm | {:.3} mm | {:.3} mm | {:.1} |",
                 time(r.wall(&id)),
                 time(r.cpu(&id)),
-                m.settled.mean_objective * 1e3,
-                m.all.mean_objective * 1e3,
-                m.settled.max_objective * 1e3,
+                m.settled.mean_position_error * 1e3,
+                m.all.mean_position_error * 1e3,
+                m.settled.max_position_error * 1e3,
                 m.evaluations_per_tick
             );
         }
@@ -217,8 +217,8 @@ fn main() {
             "| `{id}` | {} | {} | {:.3} mm | {:.3} mm | {:.1} |",
             time(r.wall(&id)),
             time(r.cpu(&id)),
-            m.settled.mean_objective * 1e3,
-            m.all.mean_objective * 1e3,
+            m.settled.mean_position_error * 1e3,
+            m.all.mean_position_error * 1e3,
             m.evaluations_per_tick
         );
     }
@@ -243,7 +243,7 @@ fn main() {
                     };
                     let mut solver = Baornn::<7>::new(params, SEED).expect("valid parameters");
                     let m = run_track(&problem, &mut solver, t).metrics;
-                    format!("{:.3}", m.settled.mean_objective * 1e3)
+                    format!("{:.3}", m.settled.mean_position_error * 1e3)
                 })
                 .collect();
             println!("| {n} | {name} | {} |", cells.join(" | "));

@@ -62,7 +62,7 @@ fn main() {
     .unwrap();
     println!(
         "{solver} a={a} alpha={alpha}: settled mean {:.3} mm, max {:.1} mm, improved {improved}, ticks on a position limit per joint {pinned:?}",
-        summary.metrics.settled.mean_objective * 1e3,
+        summary.metrics.settled.mean_position_error * 1e3,
         worst * 1e3
     );
 }

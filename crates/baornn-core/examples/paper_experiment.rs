@@ -46,8 +46,8 @@ fn main() {
                 |_| {},
             )
             .unwrap();
-            all += s.metrics.all.mean_objective;
-            settled += s.metrics.settled.mean_objective;
+            all += s.metrics.all.mean_position_error;
+            settled += s.metrics.settled.mean_position_error;
             evals += s.metrics.evaluations_per_tick;
         }
         let n = seeds as f64;

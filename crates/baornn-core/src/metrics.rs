@@ -8,14 +8,14 @@ use crate::record::TickRecord;
 pub struct ErrorStats {
     /// Ticks averaged.
     pub ticks: usize,
-    /// Mean objective g = ‖e‖, metres.
-    pub mean_objective: f64,
+    /// Mean position error g = ‖e‖ (the paper's objective), metres.
+    pub mean_position_error: f64,
     /// Mean |e_x|, |e_y|, |e_z|, metres.
     pub mean_abs_error: [f64; 3],
     /// Largest g, metres.
-    pub max_objective: f64,
+    pub max_position_error: f64,
     /// Root-mean-square of g, metres.
-    pub rms_objective: f64,
+    pub rms_position_error: f64,
 }
 
 /// Table 1 figures of one run.
@@ -60,10 +60,10 @@ impl Sums {
         let n = self.ticks as f64;
         ErrorStats {
             ticks: self.ticks,
-            mean_objective: self.g / n,
+            mean_position_error: self.g / n,
             mean_abs_error: self.e.map(|v| v / n),
-            max_objective: self.g_max,
-            rms_objective: libm::sqrt(self.g2 / n),
+            max_position_error: self.g_max,
+            rms_position_error: libm::sqrt(self.g2 / n),
         }
     }
 }

@@ -387,7 +387,7 @@ fn a_step_target_is_reached_within_the_acceleration_limits() {
                 (summary, worst_joint, worst_wheel)
             };
             let (summary, worst_joint, worst_wheel) = run(&problem);
-            let error = summary.metrics.settled.mean_objective;
+            let error = summary.metrics.settled.mean_position_error;
             println!(
                 "{kind} {name}: settled error {error:.2e} m, largest joint acceleration \
                  {worst_joint:.4} rad/s² (limit {a}), wheel {worst_wheel:.4} (limit {alpha})"
@@ -407,7 +407,7 @@ fn a_step_target_is_reached_within_the_acceleration_limits() {
             let (free_summary, free_joint, _) = run(&plain);
             println!(
                 "  without the limits: settled {:.2e} m",
-                free_summary.metrics.settled.mean_objective
+                free_summary.metrics.settled.mean_position_error
             );
             assert!(
                 free_joint > 2.0 * a,
@@ -551,7 +551,7 @@ fn dls_tracks_the_circle_under_acceleration_limits() {
         |_| {},
     )
     .unwrap();
-    let settled = summary.metrics.settled.mean_objective;
+    let settled = summary.metrics.settled.mean_position_error;
     println!("settled mean {:.3} mm", settled * 1e3);
     assert!(settled <= 5e-3, "settled mean {settled} m");
 }

@@ -106,7 +106,7 @@ fn a_fixed_base_arm_tracks_the_three_paths_with_every_solver() {
         let moved = in_front_of_fixed_arm(path);
         for (mut solver, bound) in solvers(3) {
             let s = run(&problem, solver.as_mut(), &moved, &start);
-            let g = s.metrics.settled.mean_objective;
+            let g = s.metrics.settled.mean_position_error;
             println!(
                 "fixed {} {}: settled mean g {g:.3e} m",
                 path.name(),
@@ -129,7 +129,7 @@ fn an_omnidirectional_base_tracks_the_three_paths_with_every_solver() {
     for path in PaperTrajectory::all() {
         for (mut solver, bound) in solvers(4) {
             let s = run(&problem, solver.as_mut(), &path, &start);
-            let g = s.metrics.settled.mean_objective;
+            let g = s.metrics.settled.mean_position_error;
             println!(
                 "omni {} {}: settled mean g {g:.3e} m",
                 path.name(),

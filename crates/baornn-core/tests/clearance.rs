@@ -176,7 +176,7 @@ fn pillar_run(
         |record| min_clearance = min_clearance.min(clearance_of(measure, &record.state)),
     )
     .unwrap();
-    (summary.metrics.settled.mean_objective, min_clearance)
+    (summary.metrics.settled.mean_position_error, min_clearance)
 }
 
 #[test]

@@ -83,10 +83,10 @@ struct Run {
     flange: f64,
     /// Largest gap, over the ticks, between the record's `value` (the problem's objective)
     /// and the tool point's distance.
-    value_gap: f64,
+    task_value_gap: f64,
     /// Largest gap between the record's `objective` (the flange's distance, what the
     /// metrics report whatever the objective) and the flange's distance.
-    objective_gap: f64,
+    position_error_gap: f64,
 }
 
 fn run<O: Objective<7>, S: TrackingSolver<7, O>>(
@@ -95,7 +95,7 @@ fn run<O: Objective<7>, S: TrackingSolver<7, O>>(
 ) -> Run {
     let robot = problem.robot();
     let (mut tool, mut flange, mut n) = (0.0, 0.0, 0);
-    let (mut value_gap, mut objective_gap) = (0.0f64, 0.0f64);
+    let (mut task_value_gap, mut position_error_gap) = (0.0f64, 0.0f64);
     track(
         problem,
         solver,
@@ -105,8 +105,8 @@ fn run<O: Objective<7>, S: TrackingSolver<7, O>>(
         |r| {
             let t = (r.reference - TOOL.point(robot, &r.state)).norm();
             let f = (r.reference - robot.forward(&r.state)).norm();
-            value_gap = value_gap.max((r.value - t).abs());
-            objective_gap = objective_gap.max((r.objective - f).abs());
+            task_value_gap = task_value_gap.max((r.task_value - t).abs());
+            position_error_gap = position_error_gap.max((r.position_error - f).abs());
             if r.t >= OPTIONS.settle_time - 1e-9 {
                 tool += t;
                 flange += f;
@@ -118,8 +118,8 @@ fn run<O: Objective<7>, S: TrackingSolver<7, O>>(
     Run {
         tool: tool / n as f64,
         flange: flange / n as f64,
-        value_gap,
-        objective_gap,
+        task_value_gap,
+        position_error_gap,
     }
 }
 
@@ -155,14 +155,14 @@ fn check_tool_point<S: TrackingSolver<7, ToolPoint>>(name: &str, mut solver: S, 
         "{name}: flange {flange} m off the reference, not the tool offset"
     );
     assert!(
-        r.value_gap < 1e-12,
+        r.task_value_gap < 1e-12,
         "{name}: recorded value off by {}",
-        r.value_gap
+        r.task_value_gap
     );
     assert!(
-        r.objective_gap < 1e-12,
+        r.position_error_gap < 1e-12,
         "{name}: recorded g off by {}",
-        r.objective_gap
+        r.position_error_gap
     );
 }
 

@@ -43,7 +43,7 @@ fn figures<O: Objective<7> + Residual<7>>(problem: &TrackingProblem<7, O>) -> Ve
                     .unwrap()
                     .metrics
                     .settled
-                    .mean_objective;
+                    .mean_position_error;
             }
             let mut d = Dls::<7>::new(DlsParams {
                 iterations: 2,
@@ -67,8 +67,8 @@ fn figures<O: Objective<7> + Residual<7>>(problem: &TrackingProblem<7, O>) -> Ve
             let pso = track(problem, &mut p, traj, &home, &short, |_| {}).unwrap();
             [
                 (sum / 10.0f64).to_bits(),
-                dls.metrics.settled.mean_objective.to_bits(),
-                pso.metrics.all.mean_objective.to_bits(),
+                dls.metrics.settled.mean_position_error.to_bits(),
+                pso.metrics.all.mean_position_error.to_bits(),
             ]
         })
         .collect()

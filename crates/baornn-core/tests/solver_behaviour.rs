@@ -306,8 +306,8 @@ fn settled_mean(trajectory: &PaperTrajectory, params: BaornnParams, seeds: u64) 
             |_| {},
         )
         .unwrap();
-        settled += s.metrics.settled.mean_objective;
-        all += s.metrics.all.mean_objective;
+        settled += s.metrics.settled.mean_position_error;
+        all += s.metrics.all.mean_position_error;
     }
     (settled / seeds as f64, all / seeds as f64)
 }

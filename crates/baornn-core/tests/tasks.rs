@@ -96,11 +96,11 @@ fn dls_tracks_the_pose_along_the_circle_with_the_tool_down() {
     })
     .unwrap();
     let (s, mean_rot, max_rot) = run(&problem, &mut dls, false);
-    let pos = s.metrics.settled.mean_objective;
+    let pos = s.metrics.settled.mean_position_error;
     println!(
         "DLS pose (2 it.): settled position {:.4} mm (max {:.4} mm), rotation {:.4} mrad (max {:.4} mrad)",
         pos * 1e3,
-        s.metrics.settled.max_objective * 1e3,
+        s.metrics.settled.max_position_error * 1e3,
         mean_rot * 1e3,
         max_rot * 1e3
     );
@@ -119,7 +119,7 @@ fn dls_aligns_the_tool_axis_along_the_circle() {
     let (s, mean_rot, max_rot) = run(&problem, &mut dls, true);
     println!(
         "DLS axis (2 it.): settled position {:.4} mm, axis error {:.4} mrad (max {:.4} mrad)",
-        s.metrics.settled.mean_objective * 1e3,
+        s.metrics.settled.mean_position_error * 1e3,
         mean_rot * 1e3,
         max_rot * 1e3
     );
@@ -127,7 +127,7 @@ fn dls_aligns_the_tool_axis_along_the_circle() {
         max_rot <= 1e-3,
         "tool axis off by {max_rot} rad after settling"
     );
-    assert!(s.metrics.settled.mean_objective <= 1e-4);
+    assert!(s.metrics.settled.mean_position_error <= 1e-4);
 }
 
 /// At 8 and 32 iterations the pose task's settled rotation error is below this fraction of
@@ -169,7 +169,7 @@ fn baornn_on_the_pose_task_at_1_8_and_32_iterations() {
         )
         .unwrap();
         let (s, mean_rot, _) = run(&problem, &mut b, false);
-        let pos = s.metrics.settled.mean_objective;
+        let pos = s.metrics.settled.mean_position_error;
         println!(
             "BAORNN pose ({iterations} it.): settled position {:.3} mm, rotation {:.3} mrad, {:.1} evals/tick",
             pos * 1e3,
@@ -352,7 +352,7 @@ fn posture_and_base_terms_shape_the_motion() {
             },
         )
         .unwrap();
-        (dist, s.metrics.settled.mean_objective)
+        (dist, s.metrics.settled.mean_position_error)
     };
     let (free, _) = travel(0.0);
     let (held, err) = travel(1.0);
@@ -377,7 +377,7 @@ fn posture_and_base_terms_shape_the_motion() {
         .unwrap();
         let q = s.final_state.q;
         let dist: f64 = q.iter().zip(&nominal).map(|(a, b)| (a - b) * (a - b)).sum();
-        (dist.sqrt(), s.metrics.settled.mean_objective)
+        (dist.sqrt(), s.metrics.settled.mean_position_error)
     };
     let (far, _) = distance(0.0);
     let (near, err) = distance(0.05);

@@ -58,7 +58,7 @@ type State = RobotState<CAPACITY>;
 /// shapes; links with mesh-only geometry in the file and no shape are an error naming them,
 /// unless `skip_links_without_shapes=True`; `robot.with_chain_capsules(radius)` gives them
 /// capsules): `obstacles` (a list of at most 16
-/// `Sphere`, `Capsule`, `Box`, `HalfSpace`) with `clearance` (margin, metres, default 0)
+/// `Sphere`, `Capsule`, `Box`, `Cylinder`, `HalfSpace`) with `clearance` (margin, metres, default 0)
 /// make the clearance a hard constraint of every solver: no returned state comes closer than
 /// the margin, or than the current state when it is already closer. The caller moves the
 /// obstacles between ticks with `set_obstacles` or `step(..., obstacles=)`; each
@@ -276,7 +276,7 @@ impl PyController {
         })
     }
 
-    /// Replaces the obstacles (a list of at most 16 `Sphere`, `Capsule`, `Box`,
+    /// Replaces the obstacles (a list of at most 16 `Sphere`, `Capsule`, `Box`, `Cylinder`,
     /// `HalfSpace`; the robot's own collision model) for the ticks to come, in place. `clearance` sets a new
     /// margin (metres); without it the margin stays (`clearance=`, default 0). A controller
     /// built without `obstacles=` gains the clearance constraint here. Checked before

@@ -92,12 +92,12 @@ impl PyRun {
 
 fn stats_into(d: &Bound<'_, PyDict>, prefix: &str, s: &baornn_core::ErrorStats) -> PyResult<()> {
     d.set_item(format!("{prefix}ticks"), s.ticks)?;
-    d.set_item(format!("{prefix}mean_g"), s.mean_objective)?;
+    d.set_item(format!("{prefix}mean_g"), s.mean_position_error)?;
     d.set_item(format!("{prefix}mean_ex"), s.mean_abs_error[0])?;
     d.set_item(format!("{prefix}mean_ey"), s.mean_abs_error[1])?;
     d.set_item(format!("{prefix}mean_ez"), s.mean_abs_error[2])?;
-    d.set_item(format!("{prefix}max_g"), s.max_objective)?;
-    d.set_item(format!("{prefix}rms_g"), s.rms_objective)?;
+    d.set_item(format!("{prefix}max_g"), s.max_position_error)?;
+    d.set_item(format!("{prefix}rms_g"), s.rms_position_error)?;
     Ok(())
 }
 
