@@ -44,3 +44,28 @@ def test_a_target_out_of_reach_is_stalled():
     stalled = [r for r in results if r.stalled]
     assert stalled and all(r.status == "stalled" for r in stalled)
     assert not results[0].stalled
+
+
+def test_the_stall_window_is_configurable():
+    # The same chase: a longer window reports the stall later, a floor above the error never.
+    robot = baornn.iiwa14(base=baornn.FixedBase())
+    first = {}
+    for ticks in (25, 100):
+        ctl = baornn.Controller(robot, solver="dls", stall_ticks=ticks)
+        assert ctl.params["stall_ticks"] == ticks and ctl.params["stall_floor"] == 0.005
+        tip = ctl.tip.copy()
+        flags = [ctl.step(tip + np.array([0.5 * (k + 1) * ctl.ts, 0.0, 0.0])).stalled
+                 for k in range(600)]
+        first[ticks] = flags.index(True)
+    assert first[100] - first[25] == 75, first
+    ctl = baornn.Controller(robot, solver="dls", stall_floor=100.0)
+    tip = ctl.tip.copy()
+    assert not any(ctl.step(tip + np.array([0.5 * (k + 1) * ctl.ts, 0.0, 0.0])).stalled
+                   for k in range(600))
+    run = baornn.track(robot, baornn.Trajectory.from_samples([0, 6], [tip, tip + [3.0, 0, 0]]),
+                       duration=6.0, solver="dls", stall_ticks=100)
+    assert run.stalled.any() and run.stalled.argmax() >= 100
+    for bad, name in (({"stall_ticks": 0}, "stall_ticks"), ({"stall_floor": -1.0}, "stall_floor"),
+                      ({"stall_floor": float("nan")}, "stall_floor")):
+        with pytest.raises(ValueError, match=name):
+            baornn.Controller(robot, solver="dls", **bad)

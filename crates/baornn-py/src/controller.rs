@@ -210,6 +210,7 @@ impl PyController {
         let problem = config.problem(r)?;
         let initial = initial_state(r, &problem, state)?;
         let velocity = config.initial_velocity(&r.inner)?;
+        let stall = StallDetector::new(config.stall).map_err(|e| core_error("params", e))?;
         Ok(Self {
             robot: robot.clone().unbind(),
             solver: config.solver()?,
@@ -219,7 +220,7 @@ impl PyController {
             state: initial,
             velocity,
             ticks: 0,
-            stall: StallDetector::default(),
+            stall,
         })
     }
 

@@ -2,7 +2,7 @@
 //! (`BaornnParams`, `PsoParams`), checked before anything is built.
 
 use baornn_core::CLEARANCE_SHAPES;
-use baornn_core::{AccelerationLimits, ClearanceConstraint, Motion};
+use baornn_core::{AccelerationLimits, ClearanceConstraint, Motion, StallDetector, StallOptions};
 use baornn_core::{
     Baornn, BaornnParams, CoreError, Dls, DlsParams, IterationScaling, OrientationMode, Pso,
     PsoParams, StepRule, TaskObjective, TrackingProblem, TrackingSolver,
@@ -22,7 +22,7 @@ pub const SWARM_CAPACITY: usize = 128;
 /// The solvers `solver=` accepts: the paper's method, its reference, and a Jacobian baseline.
 pub const SOLVERS: [&str; 3] = ["baornn", "pso", "dls"];
 
-const COMMON_PARAMS: [&str; 14] = [
+const COMMON_PARAMS: [&str; 16] = [
     "joint_velocity_limits",
     "joint_acceleration",
     "wheel_acceleration",
@@ -37,6 +37,8 @@ const COMMON_PARAMS: [&str; 14] = [
     "obstacles",
     "clearance",
     "skip_links_without_shapes",
+    "stall_ticks",
+    "stall_floor",
 ];
 
 /// The tasks `task=` accepts.
@@ -135,6 +137,9 @@ pub(crate) struct SolverConfig {
     /// `state_tolerance=`: how far past a limit a measured state's joint is admitted
     /// (clamped), rad or m.
     pub state_tolerance: f64,
+    /// `stall_ticks=`, `stall_floor=`: when a run counts as stalled
+    /// ([`baornn_core::StallOptions`], checked).
+    pub stall: StallOptions,
 }
 
 /// A built solver.
@@ -345,6 +350,7 @@ impl SolverConfig {
             wheel_acceleration: None,
             initial_velocity: None,
             state_tolerance: crate::robot::STATE_TOLERANCE,
+            stall: StallOptions::default(),
         };
         if let Some(it) = iterations.filter(|it| !it.is_none()) {
             let n = extract_u32(it, "iterations")?;
@@ -448,6 +454,29 @@ impl SolverConfig {
                 "rotation_weight" | "posture_weight" | "base_weight" | "axis" | "posture"
                 | "max_duration" | "obstacles" | "clearance" | "joint_acceleration"
                 | "wheel_acceleration" | "initial_velocity" => {}
+                "stall_ticks" if !none => {
+                    let ticks = extract_u32(&value, name)?;
+                    let stall = StallOptions {
+                        ticks,
+                        ..self.stall
+                    };
+                    StallDetector::new(stall).map_err(|_| {
+                        value_error(name, format!("must be >= 1 tick, got {ticks}"))
+                    })?;
+                    self.stall = stall;
+                }
+                "stall_floor" if !none => {
+                    let floor = extract_f64(&value, name)?;
+                    let stall = StallOptions {
+                        floor,
+                        ..self.stall
+                    };
+                    StallDetector::new(stall).map_err(|_| {
+                        value_error(name, format!("must be finite and >= 0 metres, got {floor}"))
+                    })?;
+                    self.stall = stall;
+                }
+                "stall_ticks" | "stall_floor" => {}
                 "skip_links_without_shapes" => {
                     self.skip_links_without_shapes = value
                         .extract::<bool>()
@@ -728,6 +757,8 @@ impl SolverConfig {
         d.set_item("preset", self.preset)?;
         d.set_item("joint_velocity_limits", self.joint_velocity_limits)?;
         d.set_item("joint_acceleration", self.joint_acceleration.clone())?;
+        d.set_item("stall_ticks", self.stall.ticks)?;
+        d.set_item("stall_floor", self.stall.floor)?;
         d.set_item("wheel_acceleration", self.wheel_acceleration)?;
         d.set_item("state_tolerance", self.state_tolerance)?;
         match self.kind {

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use baornn_core::{Motion, TickRecord, TrackingOptions};
+use baornn_core::{Motion, StallDetector, TickRecord, TrackingOptions};
 use mm_kinematics::RobotState;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -171,14 +171,19 @@ impl TrackJob {
             &self.initial_velocity,
             &self.options,
         );
+        let mut stall = match StallDetector::new(self.config.stall) {
+            Ok(stall) => stall,
+            // from_solver_args checked the options.
+            Err(_) => StallDetector::default(),
+        };
         let result = self.path.with(|tr| {
-            baornn_core::track_from(
+            baornn_core::track_detecting(
                 problem,
                 engine.as_dyn(),
                 tr,
-                initial,
-                velocity,
+                (initial, velocity),
                 options,
+                &mut stall,
                 |rec| {
                     records.push(*rec);
                     if let Some(c) = clearance.as_mut() {
