@@ -171,11 +171,8 @@ impl TrackJob {
             &self.initial_velocity,
             &self.options,
         );
-        let mut stall = match StallDetector::new(self.config.stall) {
-            Ok(stall) => stall,
-            // from_solver_args checked the options.
-            Err(_) => StallDetector::default(),
-        };
+        // from_solver_args checked the options, so the default is never taken.
+        let mut stall = StallDetector::new(self.config.stall).unwrap_or_default();
         let result = self.path.with(|tr| {
             baornn_core::track_detecting(
                 problem,
