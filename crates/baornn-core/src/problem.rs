@@ -151,6 +151,7 @@ impl<const N: usize, O> TrackingProblem<N, O> {
             (_, BaseCommand::None)
                 | (Base::DiffDrive(_), BaseCommand::Wheels(_))
                 | (Base::Omni(_), BaseCommand::Body(_))
+                | (Base::Rail(_), BaseCommand::Rail(_))
         );
         let (values, n) = velocity.base_command.values();
         if !kind_ok || !values[..n].iter().all(|v| v.is_finite()) {
@@ -337,8 +338,9 @@ impl<const N: usize, O> TrackingProblem<N, O> {
     /// Where the robot comes to rest if, after moving from `from` to `state` in one tick, every
     /// joint and the base brake as hard as the acceleration limits allow (`state` itself
     /// without them): each joint at velocity u stops u·|u|/(2a) further on; the base holds
-    /// its command for half the time its fastest wheel (or body entry) takes to stop, which
-    /// is where slowing every wheel at one rate, keeping the curvature, ends.
+    /// its command for half the time its fastest wheel (or body entry, or a rail carriage's
+    /// speed) takes to stop, which is where slowing every wheel at one rate, keeping the
+    /// curvature, ends.
     pub fn stopping_state(&self, from: &RobotState<N>, state: &RobotState<N>) -> RobotState<N> {
         let Some(limits) = &self.acceleration else {
             return *state;
@@ -361,6 +363,9 @@ impl<const N: usize, O> TrackingProblem<N, O> {
                     Some(w) => w.wheel_speeds(v).iter().fold(0.0f64, |a, s| a.max(s.abs())),
                     None => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
                 },
+                // A carriage at v stops v·|v|/(2a) further along the rail: its one speed
+                // held for half the time it takes to stop.
+                (Base::Rail(_), BaseCommand::Rail(v)) => v.abs(),
                 _ => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
             };
             let half = 0.5 * peak / limits.wheel;

@@ -35,6 +35,8 @@ fn limited_values(base: &Base, command: BaseCommand) -> Vec<f64> {
                 None => vec![v.vx, v.vy, v.omega],
             }
         }
+        (Base::Rail(_), BaseCommand::Rail(v)) => vec![v],
+        (Base::Rail(_), BaseCommand::None) => vec![0.0],
         (b, c) => panic!("{c:?} for a {} base", b.kind()),
     }
 }
@@ -91,6 +93,10 @@ fn random_motion(
                 omega: rng.random_range(-mw..=mw),
             };
             BaseCommand::Body(if wild { v } else { o.limit(v) })
+        }
+        Base::Rail(r) => {
+            let m = r.max_speed * scale;
+            BaseCommand::Rail(rng.random_range(-m..=m))
         }
     };
     if rng.random_bool(0.05) {
@@ -225,6 +231,10 @@ fn run_property<S: TrackingSolver<7>>(make: impl Fn(u64) -> S, seed: u64, label:
         let within_speed = match base {
             Base::Omni(o) => match previous.base_command {
                 BaseCommand::Body(v) => o.within_limits(v, 1e-12),
+                _ => true,
+            },
+            Base::Rail(r) => match previous.base_command {
+                BaseCommand::Rail(v) => v.abs() <= r.max_speed * (1.0 + 1e-12),
                 _ => true,
             },
             _ => true,

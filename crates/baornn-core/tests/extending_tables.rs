@@ -55,15 +55,17 @@ const OBSTACLE: Concept = Concept {
 const BASE: Concept = Concept {
     heading: "A base kind",
     rust_enum: "Base",
-    variants: &["Fixed", "DiffDrive", "Omni"],
+    variants: &["Fixed", "DiffDrive", "Omni", "Rail"],
     rust_types: &[
         "DiffDriveCart",
         "OmniBase",
+        "RailBase",
         "PyDiffDriveCart",
         "PyFixedBase",
         "PyOmniBase",
+        "PyRailBase",
     ],
-    python_classes: &["DiffDriveCart", "FixedBase", "OmniBase"],
+    python_classes: &["DiffDriveCart", "FixedBase", "OmniBase", "RailBase"],
 };
 
 /// The workspace root, if this crate is built inside it.

@@ -211,6 +211,12 @@ const RECORDED: &[u64] = &[
     0xe2f7aed82542b793, // robot 5 limits swarm 37
     0xb0fe50f5e579fcb6, // robot 5 limits swarm 8
     0xa914d3d24cfd6a62, // robot 5 limits swarm 2
+    0x3192868c5b32bbbf, // robot 6 paper swarm 37
+    0xa161fd2adfafd026, // robot 6 paper swarm 8
+    0x903d359c531ab33f, // robot 6 paper swarm 2
+    0xb086b1b9414f96b4, // robot 6 limits swarm 37
+    0x8607351f0b14679b, // robot 6 limits swarm 8
+    0xbf0d825ecb2bcafc, // robot 6 limits swarm 2
     0x0223b2b9ee87c0e2, // matlab defaults
     0x1cea7903469be898, // whole-swarm neighbourhood, joint span
     0x2bac145ac692f3ba, // pose objective

@@ -1,11 +1,12 @@
 //! Kinematics of a redundant mobile manipulator: a serial arm on a base (fixed, a
-//! differential-drive cart, or omnidirectional).
+//! differential-drive cart, omnidirectional, or a carriage on a linear rail).
 //!
 //! - [`SerialChain`]: up to `N` movable joints (revolute, continuous, prismatic) with fixed
 //!   joints folded in; tip position and pose, frame positions, position Jacobian.
 //! - [`DiffDriveCart`]: the cart of eq. (7), its inverse, an exact one-tick integration and
 //!   the nonholonomic constraint of eq. (8).
-//! - [`Base`]: fixed, [`DiffDriveCart`] or [`OmniBase`]; what one tick reaches and commands.
+//! - [`Base`]: fixed, [`DiffDriveCart`], [`OmniBase`] or [`RailBase`]; what one tick reaches
+//!   and commands.
 //! - [`MobileManipulator`]: arm and base together, F(Θ) = [x̄, ȳ, 0]ᵀ + Rz(ψ̄)·(mount·f(θ))
 //!   (eq. 2, whose mount is the cart height L).
 //! - [`iiwa14()`]: the KUKA LBR iiwa 14 R820 on the default cart, built in.
@@ -57,7 +58,7 @@ pub mod simd;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 
-pub use base::{Base, BaseCommand, BodyVelocity, MecanumWheels, OmniBase};
+pub use base::{Base, BaseCommand, BodyVelocity, MecanumWheels, OmniBase, RailBase};
 pub use batch::{BatchError, PoseRows, StateRows, TipRows};
 pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, WheelSpeeds};
 pub use chain::{ChainBuilder, SerialChain};
@@ -77,7 +78,7 @@ pub use urdf::{
 
 /// The types most users need.
 pub mod prelude {
-    pub use crate::base::{Base, BaseCommand, OmniBase};
+    pub use crate::base::{Base, BaseCommand, OmniBase, RailBase};
     pub use crate::cart::{CartPose, DiffDriveCart, WheelSpeeds};
     pub use crate::chain::SerialChain;
     pub use crate::error::ModelError;

@@ -1,7 +1,7 @@
 //! The position Jacobian against central finite differences of the forward kinematics.
 
 use mm_kinematics::prelude::*;
-use mm_kinematics::{Base, CartMount, DiffDriveCart, OmniBase, RigidTransform};
+use mm_kinematics::{Base, CartMount, CartPose, DiffDriveCart, OmniBase, RailBase, RigidTransform};
 use nalgebra::Vector3;
 
 fn robots() -> Vec<MobileManipulator<7>> {
@@ -22,7 +22,9 @@ fn robots() -> Vec<MobileManipulator<7>> {
         .collect();
     let mount = RigidTransform::from_xyz_rpy([0.2, 0.1, 0.5], [0.1, -0.2, 0.7]);
     let omni = OmniBase::new(1.5, 1.2, 2.0).unwrap();
-    for base in [Base::Fixed, Base::Omni(omni)] {
+    // Limits above 1: the base columns below are checked by integrating unit commands.
+    let rail = RailBase::new(1.5).unwrap();
+    for base in [Base::Fixed, Base::Omni(omni), Base::Rail(rail)] {
         out.push(MobileManipulator::with_base(base, mount, iiwa14_chain()).unwrap());
     }
     out
@@ -78,6 +80,40 @@ fn jacobian_matches_finite_differences_for_every_base() {
                 );
             }
         }
+    }
+}
+
+/// A rail base's one Jacobian column is the tip's motion when the carriage slides along the
+/// rail, from the forward kinematics with the base pose moved by hand (not through
+/// `Base::integrate`, which the column was defined by): x, y shifted by ±h·(cos ψ, sin ψ),
+/// ψ kept. Its angular column is zero: sliding does not turn the tip.
+#[test]
+fn rail_column_is_the_finite_difference_along_the_rail() {
+    let mount = RigidTransform::from_xyz_rpy([0.2, 0.1, 0.5], [0.1, -0.2, 0.7]);
+    let base = Base::Rail(RailBase::new(0.5).unwrap());
+    let robot = MobileManipulator::<7>::with_base(base, mount, iiwa14_chain()).unwrap();
+    for k in 0..50 {
+        let s = state_at(&robot, k, 0.731, 1.5);
+        let mut jq = [Vector3::zeros(); 7];
+        let mut jb = [Vector3::zeros(); 3];
+        let (_, nb) = robot.jacobian(&s, &mut jq, &mut jb);
+        assert_eq!(nb, 1);
+        let h = 1e-6;
+        let shifted = |d: f64| {
+            let mut t = s;
+            t.cart = CartPose {
+                x: s.cart.x + d * s.cart.psi.cos(),
+                y: s.cart.y + d * s.cart.psi.sin(),
+                psi: s.cart.psi,
+            };
+            robot.forward(&t)
+        };
+        let fd = (shifted(h) - shifted(-h)) / (2.0 * h);
+        assert!((fd - jb[0]).norm() < 1e-7, "state {k}: {fd} vs {}", jb[0]);
+        let pose = robot.pose_jacobian(&s);
+        assert_eq!(pose.base_columns, 1);
+        assert!((pose.base_linear[0] - jb[0]).norm() < 1e-12);
+        assert_eq!(pose.base_angular[0], Vector3::zeros());
     }
 }
 

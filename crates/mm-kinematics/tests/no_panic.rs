@@ -79,6 +79,13 @@ fn base_integrate_with_a_negative_or_nan_wheel_limit_holds_the_cart() {
         });
         let (pose, _) = omni.integrate(from, [5.0, -5.0, 1.0], 0.01);
         assert_eq!(pose, from);
+        let rail = Base::Rail(RailBase { max_speed: bad });
+        let (pose, command) = rail.integrate(from, [5.0, 0.0, 0.0], 0.01);
+        assert_eq!(
+            (pose, command),
+            (from, BaseCommand::Rail(0.0)),
+            "rail {bad}"
+        );
     }
 }
 
@@ -136,6 +143,16 @@ fn project_limited_with_a_nan_or_negative_change_keeps_the_previous_command() {
             bad,
         );
         assert_eq!(c, BaseCommand::Body(body), "omni, max_change {bad}");
+        let rail = Base::Rail(RailBase::new(0.5).unwrap());
+        let (_, c) = rail.project_limited(
+            from,
+            (0.0, 1.0),
+            proposal,
+            0.01,
+            BaseCommand::Rail(0.2),
+            bad,
+        );
+        assert_eq!(c, BaseCommand::Rail(0.2), "rail, max_change {bad}");
     }
     // A NaN previous command used to give NaN clamp bounds.
     let nan = WheelSpeeds {
@@ -221,8 +238,9 @@ fn pose(rng: &mut impl Rng) -> CartPose {
 }
 
 fn command(rng: &mut impl Rng) -> BaseCommand {
-    match rng.random_range(0..3) {
+    match rng.random_range(0..4) {
         0 => BaseCommand::None,
+        3 => BaseCommand::Rail(value(rng)),
         1 => BaseCommand::Wheels(WheelSpeeds {
             left: value(rng),
             right: value(rng),
@@ -237,8 +255,11 @@ fn command(rng: &mut impl Rng) -> BaseCommand {
 
 /// A base with hand-set (unvalidated) public fields.
 fn any_base(rng: &mut impl Rng) -> Base {
-    match rng.random_range(0..3) {
+    match rng.random_range(0..4) {
         0 => Base::Fixed,
+        3 => Base::Rail(RailBase {
+            max_speed: value(rng),
+        }),
         1 => Base::DiffDrive(DiffDriveCart {
             wheel_radius: value(rng),
             half_track: value(rng),
@@ -307,6 +328,11 @@ fn base_functions_never_panic_on_random_input() {
                 let _ = o.within_limits(v, value(&mut rng));
                 let _ = OmniBase::integrate_from(from, sc, v, ts);
                 let _ = OmniBase::velocity_between(from, to, ts);
+            }
+            Base::Rail(r) => {
+                let _ = r.limit(value(&mut rng));
+                let _ = RailBase::integrate_from(from, sc, value(&mut rng), ts);
+                let _ = RailBase::speed_between(from, to, ts);
             }
             Base::Fixed => {}
         }

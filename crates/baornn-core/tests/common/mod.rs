@@ -8,7 +8,7 @@ use mm_kinematics::collision::{
 };
 use mm_kinematics::{
     Base, BaseCommand, BodyVelocity, CartPose, CartVelocity, DiffDriveCart, MecanumWheels,
-    OmniBase, RigidTransform, WheelSpeeds,
+    OmniBase, RailBase, RigidTransform, WheelSpeeds,
 };
 use nalgebra::{Rotation3, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -30,7 +30,8 @@ pub fn robot_with_offset(d: f64) -> MobileManipulator<7> {
 }
 
 /// The iiwa14 on every base kind: carts with offsets 0, 0.3 and −0.2 m, a fixed base, an
-/// omnidirectional base with body-velocity limits, and one with mecanum wheel limits too.
+/// omnidirectional base with body-velocity limits, one with mecanum wheel limits too, and a
+/// carriage on a rail (along the state's heading).
 pub fn robots_of_every_base() -> Vec<MobileManipulator<7>> {
     let mut robots: Vec<_> = [0.0, 0.3, -0.2].map(robot_with_offset).into();
     let mount = RigidTransform::from_xyz_rpy([0.1, 0.0, 0.5], [0.0, 0.0, 0.3]);
@@ -43,7 +44,13 @@ pub fn robots_of_every_base() -> Vec<MobileManipulator<7>> {
             max_wheel_speed: 7.0,
         })
         .unwrap();
-    for base in [Base::Fixed, Base::Omni(omni), Base::Omni(mecanum)] {
+    let rail = RailBase::new(0.5).unwrap();
+    for base in [
+        Base::Fixed,
+        Base::Omni(omni),
+        Base::Omni(mecanum),
+        Base::Rail(rail),
+    ] {
         robots.push(MobileManipulator::with_base(base, mount, iiwa14_chain()).unwrap());
     }
     robots
@@ -81,7 +88,7 @@ pub fn random_target(rng: &mut Rng, around: &CartPose) -> Vector3<f64> {
 /// joint limits, velocity limits when on, and the base's own rules: a fixed base stays, a
 /// cart moves as eq. (7) says for the reported wheel speeds within their limits (which also
 /// makes h = 0), an omnidirectional base moves as its body velocity integrates, within its
-/// limits.
+/// limits, a rail carriage along its heading at its reported speed, within its limit.
 pub fn assert_feasible(
     problem: &TrackingProblem<7>,
     from: &RobotState<7>,
@@ -117,11 +124,48 @@ pub fn assert_feasible(
         (Base::Omni(omni), BaseCommand::Body(v)) => {
             assert_omni_feasible(omni, from, &out.state, v, ts, context)
         }
+        (Base::Rail(rail), BaseCommand::Rail(v)) => {
+            assert_rail_feasible(rail, from, &out.state, v, ts, context)
+        }
         (base, command) => panic!("{context}: {command:?} from a {} base", base.kind()),
     }
     assert!(out.objective.is_finite());
     let g = problem.position_error(&Vector3::zeros(), &out.state);
     assert!(g.is_finite());
+}
+
+/// A rail step: the heading unchanged, the step along it (nothing across it, to 1e-12 m)
+/// and v·Ts long, |v| within v_max.
+fn assert_rail_feasible(
+    rail: &RailBase,
+    from: &RobotState<7>,
+    to: &RobotState<7>,
+    v: f64,
+    ts: f64,
+    context: &str,
+) {
+    assert!(
+        v.abs() <= rail.max_speed * (1.0 + 1e-12),
+        "{context}: carriage speed {v} beyond {}",
+        rail.max_speed
+    );
+    assert_eq!(
+        to.cart.psi, from.cart.psi,
+        "{context}: the rail base turned"
+    );
+    let (s, c) = from.cart.psi.sin_cos();
+    let (dx, dy) = (to.cart.x - from.cart.x, to.cart.y - from.cart.y);
+    let across = -s * dx + c * dy;
+    let along = c * dx + s * dy;
+    assert!(
+        across.abs() < 1e-12,
+        "{context}: left the rail by {across:e} m"
+    );
+    assert!(
+        (along - v * ts).abs() < 1e-12,
+        "{context}: moved {along} along the rail, not v·Ts = {}",
+        v * ts
+    );
 }
 
 fn assert_cart_feasible(

@@ -1,4 +1,4 @@
-//! What the arm stands on: a [`Base`] of one of three kinds, and what one tick commands it.
+//! What the arm stands on: a [`Base`] of one of four kinds, and what one tick commands it.
 //!
 //! The base pose is always the planar pose (x, y, ψ) of the base's reference point in the world
 //! (the first three entries of Θ, whatever the kind). The kinds differ in which poses one tick
@@ -9,9 +9,10 @@
 //! | [`Base::Fixed`] | none: (x, y, ψ) stay where they are | nothing | the current pose only |
 //! | [`Base::DiffDrive`] | x, y, ψ | wheel speeds (φ̇_L, φ̇_R) | arcs with \|φ̇\| ≤ φ̇_max (eq. 7, h = 0) |
 //! | [`Base::Omni`] | x, y, ψ | body velocity (v_x, v_y, ω) | a box on the body velocity (and mecanum wheel limits) |
+//! | [`Base::Rail`] | x, y (ψ stays: the rail's direction) | carriage speed v | a segment of the rail, \|v\| ≤ v_max |
 //!
 //! Every base-specific rule lives in this folder, one file per kind (`diff_drive.rs`,
-//! `omni.rs`; a fixed base has no parameters, so its rules are the constant arms here): the
+//! `omni.rs`, `rail.rs`; a fixed base has no parameters, so its rules are the constant arms here): the
 //! projection of a proposed pose onto the poses one tick reaches (and, with an acceleration
 //! limit around the previous command, [`Base::project_limited`]), the exact integration of a
 //! command, the reach box PSO searches, and the tip Jacobian's base columns. This file holds
@@ -22,6 +23,7 @@
 pub(crate) mod diff_drive;
 pub(crate) mod omni;
 pub(crate) mod pose;
+pub(crate) mod rail;
 
 use nalgebra::Vector3;
 
@@ -30,6 +32,7 @@ use crate::math::{clamp_symmetric, limit_or_zero, sin_cos};
 use diff_drive::{DiffDriveCart, WheelSpeeds};
 pub use omni::{BodyVelocity, MecanumWheels, OmniBase};
 use pose::CartPose;
+pub use rail::RailBase;
 
 /// The base an arm is mounted on (see the module docs for each kind's state and command).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +43,8 @@ pub enum Base {
     DiffDrive(DiffDriveCart),
     /// An omnidirectional base.
     Omni(OmniBase),
+    /// A carriage on a linear rail along its (constant) heading.
+    Rail(RailBase),
 }
 
 /// What one tick commands the base.
@@ -51,16 +56,20 @@ pub enum BaseCommand {
     Wheels(WheelSpeeds),
     /// Body velocity of an omnidirectional base.
     Body(BodyVelocity),
+    /// Carriage speed of a rail base along the rail, m/s.
+    Rail(f64),
 }
 
 impl BaseCommand {
     /// The command as at most three numbers and how many there are: nothing for a fixed
-    /// base, (φ̇_L, φ̇_R) for a differential drive, (v_x, v_y, ω) for an omnidirectional base.
+    /// base, (φ̇_L, φ̇_R) for a differential drive, (v_x, v_y, ω) for an omnidirectional base,
+    /// (v) for a rail base.
     pub fn values(&self) -> ([f64; 3], usize) {
         match *self {
             BaseCommand::None => ([0.0; 3], 0),
             BaseCommand::Wheels(w) => ([w.left, w.right, 0.0], 2),
             BaseCommand::Body(v) => ([v.vx, v.vy, v.omega], 3),
+            BaseCommand::Rail(v) => ([v, 0.0, 0.0], 1),
         }
     }
 
@@ -74,12 +83,13 @@ impl BaseCommand {
 }
 
 impl Base {
-    /// A short name: "fixed", "diff_drive" or "omni".
+    /// A short name: "fixed", "diff_drive", "omni" or "rail".
     pub fn kind(&self) -> &'static str {
         match self {
             Base::Fixed => "fixed",
             Base::DiffDrive(_) => "diff_drive",
             Base::Omni(_) => "omni",
+            Base::Rail(_) => "rail",
         }
     }
 
@@ -89,6 +99,7 @@ impl Base {
             Base::Fixed => Base::Fixed,
             Base::DiffDrive(c) => Base::DiffDrive(c.validated()?),
             Base::Omni(o) => Base::Omni(o.validated()?),
+            Base::Rail(r) => Base::Rail(r.validated()?),
         })
     }
 
@@ -103,6 +114,7 @@ impl Base {
             Base::Fixed => BaseCommand::None,
             Base::DiffDrive(_) => BaseCommand::Wheels(WheelSpeeds::default()),
             Base::Omni(_) => BaseCommand::Body(BodyVelocity::default()),
+            Base::Rail(_) => BaseCommand::Rail(0.0),
         }
     }
 
@@ -113,6 +125,7 @@ impl Base {
             Base::Fixed => [0.0; 3],
             Base::DiffDrive(cart) => cart.reach(ts),
             Base::Omni(o) => o.reach(ts),
+            Base::Rail(r) => r.reach(ts),
         }
     }
 
@@ -137,6 +150,10 @@ impl Base {
                 let (pose, v) = o.project_step(from, sc, proposal, ts);
                 (pose, BaseCommand::Body(v))
             }
+            Base::Rail(r) => {
+                let (pose, v) = r.project_step(from, sc, proposal, ts);
+                (pose, BaseCommand::Rail(v))
+            }
         }
     }
 
@@ -153,6 +170,7 @@ impl Base {
     ///   whole (keeping the direction of the acceleration) so that no mecanum wheel speed
     ///   changes by more than `max_change`; without mecanum wheels, so that no body-velocity
     ///   entry (v_x, v_y, ω) changes by more than `max_change` (then m/s and rad/s).
+    /// - Rail base: the carriage speed is clamped into v_prev ± `max_change` (m/s).
     /// - A fixed base stays.
     ///
     /// The speed limits are kept in every case: when the previous command lies beyond them
@@ -189,6 +207,14 @@ impl Base {
                 let (pose, v) = o.project_limited_step(from, sc, proposal, ts, prev, max_change);
                 (pose, BaseCommand::Body(v))
             }
+            Base::Rail(r) => {
+                let prev = match previous {
+                    BaseCommand::Rail(v) => v,
+                    _ => 0.0,
+                };
+                let (pose, v) = r.project_limited_step(from, sc, proposal, ts, prev, max_change);
+                (pose, BaseCommand::Rail(v))
+            }
         }
     }
 
@@ -205,6 +231,7 @@ impl Base {
             Base::Fixed => return [0.0; 3],
             Base::DiffDrive(cart) => cart.change_terms(max_change),
             Base::Omni(o) => o.change_terms(max_change),
+            Base::Rail(r) => r.change_terms(max_change),
         };
         let planar = (dv + d * domega) * ts + speed * domega * ts * ts * 0.5;
         [
@@ -214,22 +241,24 @@ impl Base {
         ]
     }
 
-    /// Number of base columns of the tip Jacobian: 0 (fixed), 2 (wheel speeds) or 3 (body
-    /// velocity).
+    /// Number of base columns of the tip Jacobian: 0 (fixed), 2 (wheel speeds), 3 (body
+    /// velocity) or 1 (carriage speed).
     pub fn columns(&self) -> usize {
         match self {
             Base::Fixed => 0,
             Base::DiffDrive(_) => 2,
             Base::Omni(_) => 3,
+            Base::Rail(_) => 1,
         }
     }
 
-    /// Box limit of each command entry (|φ̇| ≤ φ̇_max, or the body-velocity box).
+    /// Box limit of each command entry (|φ̇| ≤ φ̇_max, the body-velocity box, or |v| ≤ v_max).
     pub fn command_limits(&self) -> [f64; 3] {
         match self {
             Base::Fixed => [0.0; 3],
             Base::DiffDrive(c) => [c.max_wheel_speed, c.max_wheel_speed, 0.0],
             Base::Omni(o) => o.max_velocity,
+            Base::Rail(r) => [r.max_speed, 0.0, 0.0],
         }
     }
 
@@ -260,6 +289,13 @@ impl Base {
                     BaseCommand::Body(v),
                 )
             }
+            Base::Rail(_) => {
+                let v = c(0);
+                (
+                    RailBase::integrate_from(from, sin_cos(from.psi), v, ts),
+                    BaseCommand::Rail(v),
+                )
+            }
         }
     }
 
@@ -278,6 +314,7 @@ impl Base {
             Base::Fixed => 0,
             Base::DiffDrive(cart) => cart.jacobian_columns(pose, tip, linear, angular),
             Base::Omni(_) => OmniBase::jacobian_columns(pose, tip, linear, angular),
+            Base::Rail(_) => RailBase::jacobian_columns(pose, linear, angular),
         }
     }
 
@@ -289,6 +326,7 @@ impl Base {
             Base::Fixed => from == to,
             Base::DiffDrive(cart) => cart.can_step(from, to, ts, tol),
             Base::Omni(o) => o.within_limits(OmniBase::velocity_between(from, to, ts), tol),
+            Base::Rail(r) => r.can_step(from, to, ts, tol),
         }
     }
 
@@ -299,6 +337,7 @@ impl Base {
             Base::Fixed => BaseCommand::None,
             Base::DiffDrive(cart) => BaseCommand::Wheels(cart.wheel_speeds_between(from, to, ts)),
             Base::Omni(_) => BaseCommand::Body(OmniBase::velocity_between(from, to, ts)),
+            Base::Rail(_) => BaseCommand::Rail(RailBase::speed_between(from, to, ts)),
         }
     }
 }
@@ -312,5 +351,11 @@ impl From<DiffDriveCart> for Base {
 impl From<OmniBase> for Base {
     fn from(base: OmniBase) -> Self {
         Base::Omni(base)
+    }
+}
+
+impl From<RailBase> for Base {
+    fn from(base: RailBase) -> Self {
+        Base::Rail(base)
     }
 }

@@ -381,10 +381,10 @@ fn same_pose(a: &CartPose, b: &CartPose) -> bool {
 /// The batched base projection equals `Base::project` pose by pose, bit for bit (poses and
 /// commands), at every width, for carts with and without an offset (turns small enough for
 /// the series and beyond it, NaN proposals, batch lengths that are not a multiple of the
-/// lanes), a fixed base and an omnidirectional one.
+/// lanes), a fixed base, an omnidirectional one and a rail.
 #[test]
 fn batched_base_projection_equals_project_bit_for_bit_at_every_width() {
-    use crate::base::{Base, BaseCommand, OmniBase};
+    use crate::base::{Base, BaseCommand, OmniBase, RailBase};
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
     let carts = [0.0, 0.3, -0.2].map(|d| {
         Base::DiffDrive(DiffDriveCart {
@@ -398,6 +398,7 @@ fn batched_base_projection_equals_project_bit_for_bit_at_every_width() {
         carts[2],
         Base::Fixed,
         Base::Omni(OmniBase::new(0.8, 0.6, 1.2).unwrap()),
+        Base::Rail(RailBase::new(0.5).unwrap()),
     ];
     let mut checked = [0usize; 2];
     for round in 0..3000 {
