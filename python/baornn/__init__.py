@@ -1,7 +1,8 @@
 """Real-time tracking control of redundant mobile manipulators.
 
 A serial arm (the KUKA iiwa14 built in, or any URDF chain) on a base (a differential-drive
-cart, a fixed base or an omnidirectional base) tracks a reference path of its tip. Every control tick a solver picks the next state
+cart, a fixed base, an omnidirectional base or a carriage on a rail) tracks a reference path of
+its tip. Every control tick a solver picks the next state
 Θ = [x, y, psi, q1..qm] minimising ‖x_ref − F(Θ)‖ under joint limits, wheel-speed limits
 and the nonholonomic constraint. The solvers (BAORNN, the beetle antennae olfactory RNN, and
 PSO as the reference) and the kinematics run in Rust (`baornn._baornn`); plotting
@@ -36,6 +37,7 @@ from ._baornn import (
     HalfSpace,
     MobileManipulator,
     OmniBase,
+    RailBase,
     Run,
     Sphere,
     StepResult,
@@ -79,6 +81,7 @@ __all__ = [
     "HalfSpace",
     "MobileManipulator",
     "OmniBase",
+    "RailBase",
     "OrientedBox",
     "Pso",
     "Run",

@@ -31,6 +31,7 @@ __all__ = [
     "MecanumWheels",
     "MobileManipulator",
     "OmniBase",
+    "RailBase",
     "Run",
     "Sphere",
     "StepResult",
@@ -150,11 +151,22 @@ class OmniBase:
     @property
     def mecanum(self) -> MecanumWheels | None: ...
 
-_Base = Union[DiffDriveCart, FixedBase, OmniBase]
+@final
+class RailBase:
+    """A carriage on a linear rail along its heading, which never changes (the initial
+    state's heading is the rail's direction); a tick commands the carriage speed v, within
+    ±v_max (m/s)."""
+
+    def __new__(cls, v_max: float = 0.5) -> RailBase: ...
+    @property
+    def v_max(self) -> float: ...
+
+_Base = Union[DiffDriveCart, FixedBase, OmniBase, RailBase]
 
 @final
 class MobileManipulator:
-    """A serial arm on a base (cart, fixed or omnidirectional); state Θ = [x, y, psi, q1..qm]."""
+    """A serial arm on a base (cart, fixed, omnidirectional or rail); state Θ = [x, y, psi,
+    q1..qm]."""
 
     @staticmethod
     def from_urdf(
@@ -218,7 +230,7 @@ class MobileManipulator:
     @property
     def base(self) -> _Base: ...
     @property
-    def base_kind(self) -> Literal["diff_drive", "fixed", "omni"]: ...
+    def base_kind(self) -> Literal["diff_drive", "fixed", "omni", "rail"]: ...
     @property
     def mount(self) -> _FloatArray:
         """4×4 transform from the base frame to the arm's base."""

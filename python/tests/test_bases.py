@@ -1,5 +1,5 @@
-"""Every base kind from Python: fixed, differential drive and omnidirectional, their commands,
-the mount, the measured-state tolerance, and bad base arguments."""
+"""Every base kind from Python: fixed, differential drive, omnidirectional and rail, their
+commands, the mount, the measured-state tolerance, and bad base arguments."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ def _robots():
         "diff_drive": baornn.iiwa14(),
         "fixed": baornn.iiwa14(base=baornn.FixedBase()),
         "omni": baornn.iiwa14(base=_omni(), mount=mount),
+        "rail": baornn.iiwa14(base=baornn.RailBase(v_max=0.5), mount=mount),
     }
 
 
@@ -41,7 +42,7 @@ def test_base_kinds_commands_and_mounts():
     assert "FixedBase()" in repr(robots["fixed"])
 
 
-@pytest.mark.parametrize("kind,width", [("diff_drive", 2), ("fixed", 0), ("omni", 3)])
+@pytest.mark.parametrize("kind,width", [("diff_drive", 2), ("fixed", 0), ("omni", 3), ("rail", 1)])
 def test_tracking_on_every_base_keeps_its_limits(kind, width):
     robot = _robots()[kind]
     circle = baornn.paper_trajectories()["circle"]
@@ -61,6 +62,13 @@ def test_tracking_on_every_base_keeps_its_limits(kind, width):
         assert np.all(np.abs(wheels) <= 7.0 * (1 + 1e-12))
     if kind == "diff_drive":
         np.testing.assert_array_equal(run.wheel_speeds, run.base_command)
+    if kind == "rail":
+        # Along x (the home heading) only, within v_max, each step v·Ts.
+        assert np.all(states[:, 1:3] == run.initial_state[1:3])
+        (v,) = run.base_command.T
+        assert np.all(np.abs(v) <= 0.5 * (1 + 1e-12)) and np.abs(v).max() > 0.1
+        x = np.concatenate([[run.initial_state[0]], states[:, 0]])
+        np.testing.assert_allclose(np.diff(x), v * 0.01, atol=1e-12)
     step = baornn.Controller(robot, solver="dls").step(circle(0.01))
     assert step.base_command.shape == (width,)
 
@@ -89,6 +97,9 @@ def test_measured_state_within_tolerance_is_clamped_beyond_is_refused():
     [
         (lambda: baornn.OmniBase(-1.0, 1.0, 1.0), ValueError, "max_vx"),
         (lambda: baornn.OmniBase(1.0, float("nan"), 1.0), ValueError, "max_vy"),
+        (lambda: baornn.RailBase(v_max=-0.5), ValueError, r"v_max: must be finite and > 0"),
+        (lambda: baornn.RailBase(v_max=0.0), ValueError, r"v_max: must be finite and > 0"),
+        (lambda: baornn.RailBase(v_max=float("inf")), ValueError, r"v_max: must be finite"),
         (lambda: baornn.MecanumWheels(0.0, 0.3, 0.2, 5.0), ValueError, "wheel radius"),
         (lambda: baornn.MecanumWheels(0.1, -0.3, 0.2, 5.0), ValueError, "mecanum"),
         (lambda: baornn.iiwa14(base="cart"), TypeError, "base"),
@@ -103,5 +114,56 @@ def test_bad_base_arguments(make, exc, name):
 
 
 def test_bases_pickle():
-    for base in (baornn.FixedBase(), _omni()):
+    for base in (baornn.FixedBase(), _omni(), baornn.RailBase(v_max=0.7)):
         assert pickle.loads(pickle.dumps(base)) == base
+
+
+def test_rail_base_class_repr_and_robot_round_trip():
+    rail = baornn.RailBase(v_max=0.7)
+    assert rail.v_max == 0.7 and baornn.RailBase().v_max == 0.5
+    assert repr(rail) == "RailBase(v_max=0.7)"
+    assert rail == baornn.RailBase(0.7) and rail != baornn.RailBase(0.6)
+    robot = baornn.iiwa14(base=rail)
+    assert robot.base_kind == "rail" and robot.base == rail and robot.cart is None
+    assert "RailBase(v_max=0.7)" in repr(robot)
+    back = pickle.loads(pickle.dumps(robot))
+    assert back.base == rail
+    state = robot.home()
+    state[:3] = [0.2, -0.1, 0.6]
+    np.testing.assert_array_equal(back.forward(state), robot.forward(state))
+    # One base column: the tip moves along the rail's direction, without turning.
+    jac = robot.jacobian(state)
+    assert jac.shape == (6, 1 + robot.dof)
+    np.testing.assert_allclose(jac[:, 0], [np.cos(0.6), np.sin(0.6), 0, 0, 0, 0], atol=1e-15)
+
+
+def test_rail_base_tracks_the_paper_circle():
+    # The iiwa14 on a rail along x at the ground (identity mount): the circle about
+    # (1, 0, 1) m, radius 0.5 m, needs the carriage to travel. Measured: settled mean g
+    # 1.1e-6 m with DLS (seed 1; max 1.9e-6 m), the carriage over x in [-0.16, 0.82] m at up
+    # to v_max.
+    robot = baornn.iiwa14(base=baornn.RailBase(v_max=0.5))
+    circle = baornn.paper_trajectories()["circle"]
+    run = baornn.track(robot, circle, solver="dls", seed=1)
+    assert np.all(run.states[:, 1:3] == 0.0)
+    assert np.abs(run.base_command).max() <= 0.5 * (1 + 1e-12)
+    assert np.ptp(run.states[:, 0]) > 0.3
+    m = run.metrics()
+    assert m["settled_mean_g"] <= 1e-4, m
+
+
+def test_rail_base_under_acceleration_limits_and_an_initial_velocity():
+    # wheel_acceleration bounds the carriage speed's change per tick, m/s²; the first tick
+    # starts from initial_velocity's carriage speed (then the joints).
+    robot = baornn.iiwa14(base=baornn.RailBase(v_max=0.5))
+    circle = baornn.paper_trajectories()["circle"]
+    alpha = 1.0
+    v0 = np.array([0.3] + [0.0] * robot.dof)
+    run = baornn.track(robot, circle, duration=3.0, solver="dls", joint_acceleration=4.0,
+                       wheel_acceleration=alpha, initial_velocity=v0)
+    assert run.base_acceleration.shape == (len(run), 1)
+    assert np.abs(run.base_acceleration).max() <= alpha * (1 + 1e-6)
+    assert abs(run.base_command[0, 0] - 0.3) <= alpha * 0.01 + 1e-9
+    assert np.all(run.states[:, 1:3] == 0.0)
+    with pytest.raises(ValueError, match="only a differential-drive base"):
+        run.wheel_acceleration

@@ -23,11 +23,12 @@ def _robots():
         "diff_drive": baornn.iiwa14(),
         "fixed": baornn.iiwa14(base=baornn.FixedBase()),
         "omni": baornn.iiwa14(base=baornn.OmniBase()),
+        "rail": baornn.iiwa14(base=baornn.RailBase(v_max=0.5)),
         "tiago": baornn.MobileManipulator.from_urdf(TIAGO, "arm_tool_link"),
     }
 
 
-@pytest.mark.parametrize("name", ["diff_drive", "fixed", "omni", "tiago"])
+@pytest.mark.parametrize("name", ["diff_drive", "fixed", "omni", "rail", "tiago"])
 def test_tip_site_equals_forward_kinematics(name):
     robot = _robots()[name]
     rng = np.random.default_rng(7)
@@ -41,6 +42,11 @@ def test_tip_site_equals_forward_kinematics(name):
                                 rng.uniform(robot.lower, robot.upper)])
         if name == "fixed":
             state[:3] = home[:3]  # a fixed base stays where the model put it
+        if name == "rail":
+            # Anywhere on the rail the model was built with: through home's (x, y) along
+            # its heading, which stays.
+            along = state[0]
+            state[:3] = home[:3] + along * np.array([np.cos(home[2]), np.sin(home[2]), 0.0])
         model.set_state(data, state)
         worst = max(worst, float(np.abs(model.tip(data) - robot.forward(state)).max()))
         # The orientation too: a wrong sign on the last joint's axis moves no tip position.
@@ -293,8 +299,26 @@ def test_omni_base_drives_in_body_velocity():
     assert abs(x) < 2e-3 and 0.19 < y < 0.2 and psi == pytest.approx(np.pi / 2, abs=1e-3)
 
 
+def test_rail_carriage_drives_along_its_heading():
+    # Rail at heading 60 deg through (0.5, -0.3): v = 0.2 m/s for 1 s moves the carriage
+    # 0.2 m along it (the servo's lag takes a few ms), nothing across it, no turn.
+    robot = _robots()["rail"]
+    state = robot.home()
+    state[:3] = [0.5, -0.3, np.pi / 3]
+    plant = sim.Plant(robot, state)
+    plant.hold([0.2], np.zeros(7), 1.0)
+    x, y, psi = plant.state()[:3]
+    along = (x - 0.5) * np.cos(np.pi / 3) + (y + 0.3) * np.sin(np.pi / 3)
+    across = -(x - 0.5) * np.sin(np.pi / 3) + (y + 0.3) * np.cos(np.pi / 3)
+    assert plant.velocity()[:1] == pytest.approx([0.2], abs=1e-3)
+    assert 0.19 < along < 0.2 and abs(across) < 1e-12 and psi == np.pi / 3
+
+
 @pytest.mark.parametrize("name", [
     "fixed",
+    # The rail's DLS commands hit v_max (0.5 m/s) at first and the carriage servo lags them:
+    # settled max g 14.9 mm, mean 4.1 mm (the fixed base: 2.7 mm, 0.3 mm).
+    "rail",
     # DLS drives the simulated omnidirectional base in a limit cycle (vy +-1 m/s, full scale,
     # every few ticks; 10-100 mm off a fixed target for 3 s): its base commands have no
     # acceleration limit, and a real base's servo lags them.

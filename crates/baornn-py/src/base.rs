@@ -1,15 +1,15 @@
-//! `DiffDriveCart`, `FixedBase`, `OmniBase` and `MecanumWheels`: the bases an arm can stand
-//! on, and the conversions between them and `mm_kinematics::Base`.
+//! `DiffDriveCart`, `FixedBase`, `OmniBase`, `MecanumWheels` and `RailBase`: the bases an
+//! arm can stand on, and the conversions between them and `mm_kinematics::Base`.
 
 use mm_kinematics::{
     Base, BaseCommand, CartMount, CartPose, CartVelocity, DiffDriveCart, MecanumWheels, OmniBase,
-    RigidTransform, WheelSpeeds,
+    RailBase, RigidTransform, WheelSpeeds,
 };
 use nalgebra::{Matrix3, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::args::{finite, read_matrix, read_vector, type_error, value_error};
+use crate::args::{finite, positive, read_matrix, read_vector, type_error, value_error};
 
 /// A differential-drive cart (eq. 7 of the paper).
 ///
@@ -398,7 +398,42 @@ impl PyOmniBase {
     }
 }
 
-/// A `base=` argument: a `DiffDriveCart`, `FixedBase` or `OmniBase`.
+/// A carriage on a linear rail (a gantry or floor track): it moves only along its heading,
+/// which never changes (the initial state's heading is the rail's direction), at a speed
+/// within ±`v_max` (m/s). A tick commands the carriage speed v; acceleration limits bound
+/// its change per tick by `wheel_acceleration`·ts (m/s per tick).
+#[pyclass(name = "RailBase", module = "baornn", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PyRailBase {
+    pub(crate) inner: RailBase,
+}
+
+#[pymethods]
+impl PyRailBase {
+    #[new]
+    #[pyo3(signature = (v_max=0.5))]
+    fn new(v_max: f64) -> PyResult<Self> {
+        let inner =
+            RailBase::new(positive("v_max", v_max)?).map_err(|e| value_error("RailBase", e))?;
+        Ok(Self { inner })
+    }
+
+    /// Carriage-speed limit, m/s.
+    #[getter]
+    fn v_max(&self) -> f64 {
+        self.inner.max_speed
+    }
+
+    fn __repr__(&self) -> String {
+        format!("RailBase(v_max={})", self.inner.max_speed)
+    }
+
+    fn __getnewargs__(&self) -> (f64,) {
+        (self.inner.max_speed,)
+    }
+}
+
+/// A `base=` argument: a `DiffDriveCart`, `FixedBase`, `OmniBase` or `RailBase`.
 pub(crate) fn read_base(obj: &Bound<'_, PyAny>) -> PyResult<Base> {
     if let Ok(c) = obj.cast::<PyDiffDriveCart>() {
         return Ok(Base::DiffDrive(c.get().inner));
@@ -409,9 +444,12 @@ pub(crate) fn read_base(obj: &Bound<'_, PyAny>) -> PyResult<Base> {
     if let Ok(o) = obj.cast::<PyOmniBase>() {
         return Ok(Base::Omni(o.get().inner));
     }
+    if let Ok(r) = obj.cast::<PyRailBase>() {
+        return Ok(Base::Rail(r.get().inner));
+    }
     Err(type_error(
         "base",
-        "expected a DiffDriveCart, FixedBase or OmniBase",
+        "expected a DiffDriveCart, FixedBase, OmniBase or RailBase",
     ))
 }
 
@@ -421,6 +459,7 @@ pub(crate) fn base_object(py: Python<'_>, base: &Base) -> PyResult<Py<PyAny>> {
         Base::Fixed => Py::new(py, PyFixedBase)?.into_any(),
         Base::DiffDrive(inner) => Py::new(py, PyDiffDriveCart { inner })?.into_any(),
         Base::Omni(inner) => Py::new(py, PyOmniBase { inner })?.into_any(),
+        Base::Rail(inner) => Py::new(py, PyRailBase { inner })?.into_any(),
     })
 }
 

@@ -21,7 +21,7 @@ mod step_result;
 mod tracking;
 mod trajectory;
 
-pub use base::{PyDiffDriveCart, PyFixedBase, PyMecanumWheels, PyOmniBase};
+pub use base::{PyDiffDriveCart, PyFixedBase, PyMecanumWheels, PyOmniBase, PyRailBase};
 pub use controller::PyController;
 pub use many::track_many;
 pub use obstacles::{iiwa14_collision_shapes, PyBox, PyCapsule, PyCylinder, PyHalfSpace, PySphere};
@@ -61,6 +61,7 @@ fn _baornn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDiffDriveCart>()?;
     m.add_class::<PyFixedBase>()?;
     m.add_class::<PyOmniBase>()?;
+    m.add_class::<PyRailBase>()?;
     m.add_class::<PyMecanumWheels>()?;
     m.add_class::<PyMobileManipulator>()?;
     m.add_class::<PyTrajectory>()?;

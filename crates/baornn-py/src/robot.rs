@@ -31,7 +31,7 @@ pub use mm_kinematics::STATE_TOLERANCE;
 // as literals (so that their signatures show the number); they must be this constant.
 const _: () = assert!(STATE_TOLERANCE == 1e-6);
 
-/// A serial arm on a base (a `DiffDriveCart`, a `FixedBase` or an `OmniBase`). The state is
+/// A serial arm on a base (a `DiffDriveCart`, a `FixedBase`, an `OmniBase` or a `RailBase`). The state is
 /// Θ = [x, y, psi, q1..qm] for every base: the planar pose of the base's reference point
 /// (constant for a fixed base) and the joint positions.
 #[pyclass(name = "MobileManipulator", module = "baornn", frozen)]
@@ -125,7 +125,7 @@ impl PyMobileManipulator {
     ///
     /// `base` is "auto" (two continuous wheel joints on the base link, axes along its y and
     /// mirrored in y, make a differential drive; otherwise fixed), "fixed", "diff_drive" or
-    /// "omni", or a base object (`DiffDriveCart`, `FixedBase`, `OmniBase`) that replaces
+    /// "omni", or a base object (`DiffDriveCart`, `FixedBase`, `OmniBase`, `RailBase`) that replaces
     /// the file's. `wheel_radius`, `half_track`, `offset`, `max_wheel_speed` (rad/s) and
     /// `max_body_velocity` ([vx, vy, omega] for "omni": a list, tuple or array) replace what
     /// the file says. Raises `UrdfError` for any problem with the description, naming what
@@ -347,13 +347,13 @@ impl PyMobileManipulator {
         self.inner.cart().map(|c| PyDiffDriveCart { inner: *c })
     }
 
-    /// The base: a `DiffDriveCart`, `FixedBase` or `OmniBase`.
+    /// The base: a `DiffDriveCart`, `FixedBase`, `OmniBase` or `RailBase`.
     #[getter]
     fn base(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         base_object(py, self.inner.base())
     }
 
-    /// "diff_drive", "fixed" or "omni".
+    /// "diff_drive", "fixed", "omni" or "rail".
     #[getter]
     fn base_kind(&self) -> &'static str {
         self.inner.base().kind()
@@ -393,8 +393,8 @@ impl PyMobileManipulator {
 
     /// The 6 × (b + m) world Jacobian of the tip at a state: rows are the linear velocity
     /// (3) then the angular velocity (3); columns are the b base commands (a cart's left and
-    /// right wheel speeds, rad/s; an omnidirectional base's vx, vy, omega; none for a fixed
-    /// base), then the m joints, so that [v; ω] = J·[u, θ̇].
+    /// right wheel speeds, rad/s; an omnidirectional base's vx, vy, omega; a rail's carriage
+    /// speed, m/s; none for a fixed base), then the m joints, so that [v; ω] = J·[u, θ̇].
     fn jacobian<'py>(
         &self,
         py: Python<'py>,

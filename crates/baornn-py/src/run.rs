@@ -290,7 +290,8 @@ impl PyRun {
     }
 
     /// Base commands per tick (n, k): wheel speeds (k = 2, rad/s) for a cart, body
-    /// velocity (vx, vy, omega; k = 3) for an omnidirectional base, (n, 0) for a fixed base.
+    /// velocity (vx, vy, omega; k = 3) for an omnidirectional base, the carriage speed (k = 1,
+    /// m/s) for a rail, (n, 0) for a fixed base.
     #[getter]
     fn base_command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let k = self.robot.get().inner.base().columns();

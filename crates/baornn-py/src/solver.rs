@@ -852,7 +852,7 @@ fn check_accelerations(name: &str, values: &[f64]) -> PyResult<()> {
 
 /// A velocity of `robot` from `values`: [base command (k), joint velocities (m)] like the
 /// state's layout (k = 2 wheel speeds for a cart, 3 body velocity for an omnidirectional
-/// base, 0 for a fixed one), or the m joint velocities alone (base at rest).
+/// base, 1 carriage speed for a rail, 0 for a fixed one), or the m joint velocities alone (base at rest).
 pub(crate) fn read_motion(
     robot: &MobileManipulator<CAPACITY>,
     values: &[f64],
@@ -894,6 +894,7 @@ pub(crate) fn read_motion(
                 vy: command[1],
                 omega: command[2],
             }),
+            Base::Rail(_) => BaseCommand::Rail(command[0]),
             Base::Fixed => BaseCommand::None,
         }
     };

@@ -14,6 +14,9 @@ below replaces it).
 - `omni`: the base moves on planar joints (slide x, slide y, hinge yaw) with velocity servos;
   the body-velocity command (vx, vy, omega) is turned into the world frame every physics
   step. Nothing touches the ground.
+- `rail`: the base is a carriage on one slide joint along the initial state's heading, through
+  its position (the rail), with a velocity servo taking the carriage speed v; it never turns.
+  Nothing touches the ground.
 - `fixed`: the base is welded to the world at the initial state's (x, y, psi).
 """
 
@@ -41,7 +44,8 @@ class Chassis:
     a time constant of about 7 ms on the loaded cart).
     friction: wheel-ground sliding friction coefficient. caster_radius and caster_offset:
     the casters, ahead of and behind the axle centre by caster_offset. base_gain,
-    base_force, base_torque: the omnidirectional base's velocity servos (N s/m, N, N m).
+    base_force, base_torque: the omnidirectional base's velocity servos (N s/m, N, N m);
+    a rail carriage's servo has base_gain and base_force.
     """
 
     mass: float = 70.0
@@ -77,7 +81,7 @@ class BaseParts:
     wheel_bodies: list[str]
     contact_geoms: list[str]  # wheels and casters: their bottoms measure the lift
     contact_radii: list[float]
-    planar_joints: list[str]  # omni: slide x, slide y, hinge yaw
+    planar_joints: list[str]  # omni: slide x, slide y, hinge yaw; rail: the slide
 
 
 def _box_inertia(mass, size):
@@ -95,7 +99,7 @@ def chassis_box(robot, chassis: Chassis):
     if top is None:
         top = min(max(float(robot.mount[2, 3]), chassis.bottom + 0.1), 0.5)
     height = (top + chassis.bottom) / 2
-    if kind == "omni":
+    if kind in ("omni", "rail"):
         half = [chassis.length / 2, (chassis.width or 0.5) / 2, (top - chassis.bottom) / 2]
         return [0.0, 0.0, height], half
     cart = robot.cart
@@ -146,6 +150,20 @@ def add_base(spec, robot, chassis: Chassis, state) -> BaseParts:
                       pos=centre, contype=HELD_BASE,
                       conaffinity=hits(HELD_BASE), density=0, rgba=[0.3, 0.3, 0.35, 1])
         return BaseParts(kind, body, [], [], [], [], ["base_x", "base_y", "base_yaw"])
+    if kind == "rail":
+        # The body's frame is the rail's start: its x axis is the rail, the slide its carriage.
+        body = world.add_body(name="baornn_base", pos=[x, y, 0.0],
+                              quat=[math.cos(psi / 2), 0, 0, math.sin(psi / 2)])
+        body.add_joint(name="base_rail", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0])
+        centre, half = box
+        body.mass = chassis.mass
+        body.ipos = centre
+        body.inertia = _box_inertia(chassis.mass, half)
+        body.explicitinertial = True
+        body.add_geom(name="chassis", type=mujoco.mjtGeom.mjGEOM_BOX, size=half,
+                      pos=centre, contype=HELD_BASE,
+                      conaffinity=hits(HELD_BASE), density=0, rgba=[0.3, 0.3, 0.35, 1])
+        return BaseParts(kind, body, [], [], [], [], ["base_rail"])
     cart = robot.cart
     r, R, d = cart.r, cart.R, cart.d
     body = world.add_body(name="baornn_base", pos=[x, y, 0.0],

@@ -58,7 +58,8 @@ def commands(run, title=None):
     ax_q.set_ylabel("joint velocity (rad/s)")
     ax_q.legend(fontsize=7, ncol=4, loc="upper right")
     labels = {"diff_drive": ["left wheel (rad/s)", "right wheel (rad/s)"],
-              "omni": ["vx (m/s)", "vy (m/s)", "omega (rad/s)"]}.get(run.base_kind, [])
+              "omni": ["vx (m/s)", "vy (m/s)", "omega (rad/s)"],
+              "rail": ["v (m/s)"]}.get(run.base_kind, [])
     for j, label in enumerate(labels):
         ax_b.plot(run.t, run.base_command[:, j], label=label)
     if labels:

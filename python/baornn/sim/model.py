@@ -87,6 +87,11 @@ class SimModel:
             data.qpos[adr:adr + 7] = [x, y, 0.0, np.cos(psi / 2), 0, 0, np.sin(psi / 2)]
         elif self.base == "omni":
             data.qpos[self.planar_qpos_adr] = [x, y, psi]
+        elif self.base == "rail":
+            # The carriage's place on the rail (the build state's line): the state's
+            # position projected on it; a state off the rail cannot be simulated.
+            x0, y0, psi0 = self.fixed_pose
+            data.qpos[self.planar_qpos_adr] = [(x - x0) * np.cos(psi0) + (y - y0) * np.sin(psi0)]
         data.qpos[self.qpos_adr] = state[3:]
         mujoco.mj_forward(m, data)
 

@@ -79,6 +79,10 @@ class Plant:
             psi = _yaw(d.xmat[sim.base_body])
         elif sim.base == "omni":
             x, y, psi = d.qpos[sim.planar_qpos_adr]
+        elif sim.base == "rail":
+            x0, y0, psi = sim.fixed_pose
+            s = float(d.qpos[sim.planar_qpos_adr[0]])
+            x, y = x0 + s * math.cos(psi), y0 + s * math.sin(psi)
         else:
             x, y, psi = sim.fixed_pose
         psi = self.psi + math.remainder(psi - self.psi, 2 * math.pi)
@@ -96,8 +100,8 @@ class Plant:
 
     def velocity(self) -> np.ndarray:
         """The measured counterpart of `Controller.step`'s `velocity=`: the base command's
-        quantities (wheel speeds, or body velocity vx, vy, omega; none for a fixed base),
-        then the joint velocities."""
+        quantities (wheel speeds, body velocity vx, vy, omega, or a rail's carriage speed;
+        none for a fixed base), then the joint velocities."""
         sim, d = self.sim, self.data
         if sim.base == "diff_drive":
             base = d.qvel[sim.wheel_dof_adr]
@@ -106,6 +110,9 @@ class Plant:
             vx, vy, w = d.qvel[dofs]
             c, s = math.cos(self.psi), math.sin(self.psi)
             base = np.array([c * vx + s * vy, -s * vx + c * vy, w])
+        elif sim.base == "rail":
+            dofs = sim.model.jnt_dofadr[sim.model.actuator_trnid[sim.planar_actuators, 0]]
+            base = d.qvel[dofs]
         else:
             base = np.zeros(0)
         return np.concatenate([base, d.qvel[sim.dof_adr]])
@@ -139,6 +146,8 @@ class Plant:
             psi = d.qpos[sim.planar_qpos_adr[2]]
             c, s = math.cos(psi), math.sin(psi)
             d.ctrl[sim.planar_actuators] = [c * vx - s * vy, s * vx + c * vy, w]
+        elif sim.base == "rail":
+            d.ctrl[sim.planar_actuators] = base_command
 
     def hold(self, base_command, joint_velocities, duration: float,
              q_start=None) -> TickPhysics:

@@ -124,7 +124,7 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
             on_tick(k, plant, res)
     a = lambda key, shape: (np.array(rec[key], dtype=float) if rec[key]
                             else np.zeros((0,) + shape))
-    k_base = {"diff_drive": 2, "omni": 3, "fixed": 0}[sim.base]
+    k_base = {"diff_drive": 2, "omni": 3, "rail": 1, "fixed": 0}[sim.base]
     return SimRun(
         t=a("t", ()), states=a("states", (m + 3,)), initial_state=state0.copy(),
         tip=a("tip", (3,)), reference=a("reference", (3,)),

@@ -59,7 +59,7 @@ fn base_and_mount(
 
 /// The KUKA LBR iiwa 14 R820 (base → flange) on `cart` (the default cart if None:
 /// r = 0.1 m, R = 0.25 m, L = 0.4 m, d = 0, phi_max = 10 rad/s), or on `base` (a
-/// `FixedBase`, `OmniBase` or `DiffDriveCart`) at `mount`, a 4×4 transform from the base
+/// `FixedBase`, `OmniBase`, `RailBase` or `DiffDriveCart`) at `mount`, a 4×4 transform from the base
 /// frame to the arm's base (default: the cart's own mount, or the identity).
 #[pyfunction]
 #[pyo3(signature = (cart=None, base=None, mount=None))]
