@@ -342,10 +342,11 @@ def velocities(run, joint_acceleration=None, wheel_acceleration=None, title=None
 
     Four panels: the joint velocity commands (the paper's Figs. 4, 6, 8 show these and the
     wheel speeds), their change per tick over ts (`Run.joint_acceleration`), the base
-    command (wheel speeds for a cart, body velocity for an omnidirectional base; none for
-    a fixed base) and its change (`Run.base_acceleration`). `joint_acceleration` (one
-    value or one per joint) and `wheel_acceleration` draw the limits the run was given
-    (dotted); the run's own `params` are used when they are not given.
+    command (wheel speeds for a cart, body velocity for an omnidirectional base, the
+    carriage speed for a rail; none for a fixed base) and its change
+    (`Run.base_acceleration`). `joint_acceleration` (one value or one per joint) and
+    `wheel_acceleration` draw the limits the run was given (dotted); the run's own `params`
+    are used when they are not given.
     """
     robot = run.robot
     m = robot.dof
@@ -372,16 +373,20 @@ def velocities(run, joint_acceleration=None, wheel_acceleration=None, title=None
                 axes[1].axhline(lim, color="tab:red", linestyle=":", linewidth=1)
     if k:
         cart = robot.base_kind == "diff_drive"
-        names = ("$\\dot\\phi_L$", "$\\dot\\phi_R$") if cart else ("$v_x$", "$v_y$", "$\\omega$")
+        rail = robot.base_kind == "rail"
+        names = (("$\\dot\\phi_L$", "$\\dot\\phi_R$") if cart else ("$v$",) if rail
+                 else ("$v_x$", "$v_y$", "$\\omega$"))
         u, du = run.base_command, run.base_acceleration
         for i in range(k):
             axes[2].step(t, u[:, i], where="pre", label=names[i])
             axes[3].step(t, du[:, i], where="pre")
-        axes[2].set_ylabel("wheel speed (rad/s)" if cart else "body velocity")
+        axes[2].set_ylabel("wheel speed (rad/s)" if cart else "carriage speed (m/s)" if rail
+                           else "body velocity")
         axes[2].legend(fontsize=8, loc="upper right")
         axes[3].set_ylabel("wheel acceleration (rad/s²)" if cart else "its change per s")
-        if cart:
-            for lim in (-robot.cart.phi_max, robot.cart.phi_max):
+        if cart or rail:
+            top = robot.cart.phi_max if cart else robot.base.v_max
+            for lim in (-top, top):
                 axes[2].axhline(lim, color="tab:red", linestyle=":", linewidth=1)
         if cart and wheel_acceleration is not None and np.isfinite(wheel_acceleration):
             for lim in (-wheel_acceleration, wheel_acceleration):

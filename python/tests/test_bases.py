@@ -152,6 +152,35 @@ def test_rail_base_tracks_the_paper_circle():
     assert m["settled_mean_g"] <= 1e-4, m
 
 
+@pytest.mark.parametrize("kind", ["diff_drive", "fixed", "omni", "rail"])
+def test_every_base_kind_saves_in_a_run_file(kind, tmp_path):
+    # A run file keeps the robot through the base's __reduce__ (OmniBase, FixedBase and
+    # MecanumWheels had only __getnewargs__, and such runs could not be saved).
+    from baornn import runfile
+
+    robot = _robots()[kind]
+    run = baornn.track(robot, baornn.paper_trajectories()["circle"], duration=0.2, solver="dls")
+    saved = runfile.load_run(runfile.save_run(run, tmp_path / f"{kind}.npz"))
+    assert saved.robot.base == robot.base
+    np.testing.assert_array_equal(saved.robot.mount, robot.mount)
+    np.testing.assert_array_equal(saved.base_command, run.base_command)
+
+
+def test_rail_run_saves_and_plots(tmp_path):
+    pytest.importorskip("matplotlib")
+    from baornn import plot, runfile
+
+    robot = baornn.iiwa14(base=baornn.RailBase(v_max=0.5))
+    run = baornn.track(robot, baornn.paper_trajectories()["circle"], duration=0.5, solver="dls")
+    saved = runfile.load_run(runfile.save_run(run, tmp_path / "rail.npz"))
+    assert saved.robot.base == robot.base
+    np.testing.assert_array_equal(saved.base_command, run.base_command)
+    fig = plot.velocities(run)
+    speed = fig.axes[2]
+    assert speed.get_ylabel() == "carriage speed (m/s)"
+    assert [t.get_text() for t in speed.get_legend().get_texts()] == ["$v$"]
+
+
 def test_rail_base_under_acceleration_limits_and_an_initial_velocity():
     # wheel_acceleration bounds the carriage speed's change per tick, m/s²; the first tick
     # starts from initial_velocity's carriage speed (then the joints).

@@ -255,8 +255,12 @@ impl PyFixedBase {
         "FixedBase()"
     }
 
-    fn __getnewargs__<'py>(&self, py: Python<'py>) -> Bound<'py, PyTuple> {
-        PyTuple::empty(py)
+    /// Pickling, and saving in a run file (`baornn.runfile` encodes objects through
+    /// `__reduce__`): the class and no arguments.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (Bound<'py, pyo3::types::PyType>, Bound<'py, PyTuple>) {
+        (slf.get_type(), PyTuple::empty(slf.py()))
     }
 }
 
@@ -322,13 +326,20 @@ impl PyMecanumWheels {
         )
     }
 
-    fn __getnewargs__(&self) -> (f64, f64, f64, f64) {
-        let w = &self.inner;
+    /// Pickling, and saving in a run file: the class and the constructor's arguments.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (Bound<'py, pyo3::types::PyType>, (f64, f64, f64, f64)) {
+        let w = &slf.get().inner;
         (
-            w.wheel_radius,
-            w.half_length,
-            w.half_width,
-            w.max_wheel_speed,
+            slf.get_type(),
+            (
+                w.wheel_radius,
+                w.half_length,
+                w.half_width,
+                w.max_wheel_speed,
+            ),
         )
     }
 }
@@ -392,9 +403,17 @@ impl PyOmniBase {
         format!("OmniBase(max_vx={a}, max_vy={b}, max_omega={c}, mecanum={wheels})")
     }
 
-    fn __getnewargs__(&self) -> (f64, f64, f64, Option<PyMecanumWheels>) {
-        let [a, b, c] = self.inner.max_velocity;
-        (a, b, c, self.mecanum())
+    /// Pickling, and saving in a run file: the class and the constructor's arguments.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (
+        Bound<'py, pyo3::types::PyType>,
+        (f64, f64, f64, Option<PyMecanumWheels>),
+    ) {
+        let o = slf.get();
+        let [a, b, c] = o.inner.max_velocity;
+        (slf.get_type(), (a, b, c, o.mecanum()))
     }
 }
 
@@ -428,8 +447,9 @@ impl PyRailBase {
         format!("RailBase(v_max={})", self.inner.max_speed)
     }
 
-    fn __getnewargs__(&self) -> (f64,) {
-        (self.inner.max_speed,)
+    /// Pickling, and saving in a run file: the class and `v_max`.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, pyo3::types::PyType>, (f64,)) {
+        (slf.get_type(), (slf.get().inner.max_speed,))
     }
 }
 
