@@ -116,6 +116,7 @@ pub fn parameter_domain(name: &str) -> Option<&'static str> {
         "swarm_size" => "must be an int >= 2",
         "min_neighbors_fraction" => "must be in (0, 1]",
         "stall_iterations" => "must be an int in [1, 63]",
+        "joint_jerk" => "every entry must be > 0 (inf for none), with joint acceleration limits on",
         "t" => "sample times must be finite and strictly increasing",
         _ => return None,
     })

@@ -18,7 +18,8 @@
 //! Optional joint and wheel acceleration limits ([`AccelerationLimits`], [`motion`]) refer
 //! to the velocity a tick starts from, which is part of its input
 //! ([`TrackingSolver::tick_from`] with a [`Motion`]; [`track_from`] feeds each tick's
-//! commands forward).
+//! commands forward); an optional joint jerk limit ([`JerkLimits`]) on top of them refers to
+//! the previous tick's accelerations, which a [`Motion`] carries too.
 //!
 //! Everything is `no_std`, allocation-free and seeded: the same seed gives the same numbers,
 //! bit for bit.
@@ -72,7 +73,7 @@ pub use clearance::{ClearanceConstraint, CLEARANCE_OBSTACLES, CLEARANCE_SHAPES};
 pub use dls::{Dls, DlsParams};
 pub use error::{parameter_domain, CoreError};
 pub use metrics::{ErrorStats, MetricsAccumulator, TrackingMetrics};
-pub use motion::{AccelerationLimits, Motion};
+pub use motion::{AccelerationLimits, JerkLimits, Motion};
 #[allow(deprecated)]
 pub use objective::Task;
 pub use objective::{
@@ -108,9 +109,10 @@ pub mod prelude {
     #[allow(deprecated)]
     pub use crate::{
         track, track_from, AccelerationLimits, Baornn, BaornnParams, Circle, CoreError, Dls,
-        DlsParams, ExitReason, Motion, Objective, PaperTrajectory, PiecewiseLinear, Pso, PsoParams,
-        Rectangle, Residual, Rhodonea, Target, Task, TaskObjective, TickBudget, TickOutcome,
-        TipPosition, TrackingOptions, TrackingProblem, TrackingSolver, Trajectory, WithRotation,
+        DlsParams, ExitReason, JerkLimits, Motion, Objective, PaperTrajectory, PiecewiseLinear,
+        Pso, PsoParams, Rectangle, Residual, Rhodonea, Target, Task, TaskObjective, TickBudget,
+        TickOutcome, TipPosition, TrackingOptions, TrackingProblem, TrackingSolver, Trajectory,
+        WithRotation,
     };
     pub use mm_kinematics::prelude::*;
     pub use nalgebra::{self, Isometry3, Rotation3, UnitQuaternion, Vector3};

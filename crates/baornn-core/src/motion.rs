@@ -14,13 +14,29 @@
 //!   never empty. It implies the position limits, which are also applied as they are;
 //! - acceleration: u ∈ [u_prev − a·Ts, u_prev + a·Ts].
 //!
+//! - jerk (optional, [`JerkLimits`] with
+//!   [`TrackingProblem::with_jerk_limits`](crate::TrackingProblem::with_jerk_limits)): the
+//!   tick's acceleration (u − u_prev)/Ts within a_prev ± j·Ts of the previous tick's
+//!   acceleration a_prev ([`Motion::joint_accelerations`]), i.e.
+//!   u ∈ [u_prev + a_prev·Ts − j·Ts², u_prev + a_prev·Ts + j·Ts²], intersected with the
+//!   acceleration range (so |a| ≤ a_max still holds).
+//!
 //! Their intersection is not empty whenever the previous velocity is *viable* at Θ_k
 //! (|u_prev| ≤ v_max and u_prev² ≤ 2a·(distance to the limit it moves towards)), which every
 //! tick of this controller leaves behind. When it is empty (a previous or measured velocity
 //! that is not viable) the acceleration limit gives way, by the least amount: u is the point
 //! of the hard range nearest to the acceleration range, so position, velocity and braking
-//! limits always hold. The base rule, including its fallbacks, is
-//! [`Base::project_limited`](mm_kinematics::Base::project_limited).
+//! limits always hold. The jerk limit gives way before that, the same way: when the jerk range
+//! misses what the hard and acceleration ranges leave, u is the point of that range nearest
+//! to the jerk range (the acceleration changes by the least amount more than j·Ts), and
+//! when even the acceleration range misses the hard range the jerk range plays no part. So
+//! the order is hard limits, then acceleration, then jerk, and no box is ever empty. Near a
+//! position limit this is what happens: the braking condition assumes the full deceleration
+//! a at once, which the jerk limit may not allow, and the jerk limit yields there. The
+//! stopping states of the clearance rule brake at a likewise (the jerk limit does not
+//! lengthen them). The base rule, including its fallbacks, is
+//! [`Base::project_limited`](mm_kinematics::Base::project_limited); the jerk limit bounds
+//! joints only.
 //!
 //! Each tick starts from the state nearest to standing still that the limits allow,
 //! S = P_Ω(Θ_k) ([`FeasibleSet::start`](crate::FeasibleSet::start)): Θ_k itself when the
@@ -37,13 +53,18 @@ use mm_kinematics::BaseCommand;
 use crate::error::CoreError;
 
 /// The velocity a tick starts from: joint velocities (rad/s or m/s, first `dof` used) and the
-/// base command (wheel speeds, body velocity, or [`BaseCommand::None`] for a base at rest).
+/// base command (wheel speeds, body velocity, or [`BaseCommand::None`] for a base at rest),
+/// with the joint accelerations of the tick before (what a jerk limit refers to).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Motion<const N: usize> {
     /// Joint velocities θ̇, rad/s or m/s.
     pub joint_velocities: [f64; N],
     /// The base command or measured base velocity; `BaseCommand::None` is a base at rest.
     pub base_command: BaseCommand,
+    /// The joint accelerations of the previous tick
+    /// ([`TickOutcome::joint_accelerations`](crate::TickOutcome::joint_accelerations)),
+    /// rad/s² or m/s²; zero by default. Used only with a jerk limit ([`JerkLimits`]).
+    pub joint_accelerations: [f64; N],
 }
 
 impl<const N: usize> Motion<N> {
@@ -51,14 +72,22 @@ impl<const N: usize> Motion<N> {
     pub const REST: Self = Self {
         joint_velocities: [0.0; N],
         base_command: BaseCommand::None,
+        joint_accelerations: [0.0; N],
     };
 
-    /// A motion from joint velocities and a base command.
+    /// A motion from joint velocities and a base command, the previous accelerations zero.
     pub fn new(joint_velocities: [f64; N], base_command: BaseCommand) -> Self {
         Self {
             joint_velocities,
             base_command,
+            joint_accelerations: [0.0; N],
         }
+    }
+
+    /// The same motion with the previous tick's joint accelerations `joint_accelerations`.
+    pub fn with_joint_accelerations(mut self, joint_accelerations: [f64; N]) -> Self {
+        self.joint_accelerations = joint_accelerations;
+        self
     }
 }
 
@@ -112,6 +141,38 @@ impl<const N: usize> AccelerationLimits<N> {
     }
 }
 
+/// Joint jerk limits j (rad/s³ or m/s³, first `dof` used; `f64::INFINITY` leaves a joint
+/// unlimited): each tick's acceleration within j·Ts of the previous tick's (see the module
+/// docs). They need acceleration limits on the problem
+/// ([`TrackingProblem::with_jerk_limits`](crate::TrackingProblem::with_jerk_limits)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JerkLimits<const N: usize> {
+    /// j per joint (first `dof` used).
+    pub joint: [f64; N],
+}
+
+impl<const N: usize> JerkLimits<N> {
+    /// Checked limits: every entry positive (`f64::INFINITY` for none); a negative, zero or
+    /// NaN entry is [`CoreError::InvalidParameter`] naming `joint_jerk`.
+    pub fn new(joint: [f64; N]) -> Result<Self, CoreError> {
+        Self { joint }.validated()
+    }
+
+    /// The same limit j on every joint.
+    pub fn uniform(joint: f64) -> Result<Self, CoreError> {
+        Self::new([joint; N])
+    }
+
+    /// Checks every entry (see [`new`](Self::new)).
+    pub fn validated(self) -> Result<Self, CoreError> {
+        if self.joint.iter().all(|&j| j > 0.0) {
+            Ok(self)
+        } else {
+            Err(CoreError::InvalidParameter { name: "joint_jerk" })
+        }
+    }
+}
+
 /// Largest speed towards a limit `distance` away that still lets the joint stop before it at
 /// deceleration `a` after one tick of `ts` (the braking condition of the module docs).
 #[inline]
@@ -140,6 +201,23 @@ pub(crate) fn joint_velocity_range(hard: (f64, f64), previous: f64, change: f64)
     }
 }
 
+/// `range` cut to the jerk range of one joint (see the module docs): the velocities whose
+/// acceleration is within `jerk`·Ts of `acceleration`, the previous tick's, from `previous`;
+/// where they miss `range`, its end nearest to them.
+#[inline]
+pub(crate) fn jerk_velocity_range(
+    range: (f64, f64),
+    previous: f64,
+    acceleration: f64,
+    jerk: f64,
+    ts: f64,
+) -> (f64, f64) {
+    if jerk == f64::INFINITY {
+        return range;
+    }
+    joint_velocity_range(range, previous + acceleration * ts, jerk * ts * ts)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -164,6 +242,44 @@ mod tests {
         // An overspeed previous velocity: the hard range's nearest end.
         assert_eq!(joint_velocity_range((-1.0, 1.0), 3.0, 0.1), (1.0, 1.0));
         assert_eq!(joint_velocity_range((-1.0, 0.2), -3.0, 0.1), (-1.0, -1.0));
+    }
+
+    #[test]
+    fn the_jerk_limit_gives_way_first() {
+        let ts = 0.01;
+        // Previous velocity 0.5, acceleration 10, j = 1000: u within 0.5 + 0.1 ± 0.1.
+        let r = jerk_velocity_range((0.4, 0.6), 0.5, 10.0, 1000.0, ts);
+        assert!((r.0 - 0.5).abs() < 1e-12 && (r.1 - 0.6).abs() < 1e-12);
+        // A jerk range beyond the acceleration range: its nearest end, a point.
+        assert_eq!(
+            jerk_velocity_range((0.4, 0.6), 0.5, 50.0, 1000.0, ts),
+            (0.6, 0.6)
+        );
+        assert_eq!(
+            jerk_velocity_range((0.4, 0.6), 0.5, -50.0, 1000.0, ts),
+            (0.4, 0.4)
+        );
+        // Unlimited: the range as it is.
+        assert_eq!(
+            jerk_velocity_range((0.4, 0.6), 0.5, 50.0, f64::INFINITY, ts),
+            (0.4, 0.6)
+        );
+        // A point (the hard range won over the acceleration range) stays that point.
+        assert_eq!(
+            jerk_velocity_range((1.0, 1.0), 3.0, 0.0, 1.0, ts),
+            (1.0, 1.0)
+        );
+    }
+
+    #[test]
+    fn jerk_limits_are_checked() {
+        assert!(JerkLimits::<2>::new([1.0, f64::INFINITY]).is_ok());
+        for joint in [[1.0, -1.0], [f64::NAN, 1.0], [0.0, 1.0]] {
+            assert_eq!(
+                JerkLimits::<2>::new(joint),
+                Err(CoreError::InvalidParameter { name: "joint_jerk" })
+            );
+        }
     }
 
     #[test]

@@ -10,7 +10,9 @@
 //! when the tick starts below the margin (see [`ClearanceConstraint`]).
 //!
 //! Optionally ([`TrackingProblem::with_acceleration_limits`]) joint and wheel acceleration
-//! limits around the velocity each tick is given (see [`crate::motion`]).
+//! limits around the velocity each tick is given, and with them
+//! ([`TrackingProblem::with_jerk_limits`]) joint jerk limits around the previous tick's
+//! accelerations (see [`crate::motion`]).
 //!
 //! The objective is pluggable ([`Objective`]); g above, [`TipPosition`], is the default.
 
@@ -21,7 +23,7 @@ use nalgebra::Vector3;
 
 pub use crate::clearance::{ClearanceConstraint, CLEARANCE_OBSTACLES, CLEARANCE_SHAPES};
 use crate::error::CoreError;
-use crate::motion::{AccelerationLimits, Motion};
+use crate::motion::{AccelerationLimits, JerkLimits, Motion};
 use crate::objective::{Objective, Target, TipPosition};
 
 /// One robot, one tick period, one constraint set and one objective `O`: everything a solver
@@ -36,6 +38,7 @@ pub struct TrackingProblem<const N: usize, O = TipPosition> {
     state_tolerance: f64,
     clearance: Option<ClearanceConstraint>,
     acceleration: Option<AccelerationLimits<N>>,
+    jerk: Option<JerkLimits<N>>,
 }
 
 /// Default [`TrackingProblem::tolerance`]: 0.1 mm.
@@ -56,6 +59,7 @@ impl<const N: usize> TrackingProblem<N> {
             state_tolerance: STATE_TOLERANCE,
             clearance: None,
             acceleration: None,
+            jerk: None,
         })
     }
 
@@ -78,6 +82,7 @@ impl<const N: usize, O> TrackingProblem<N, O> {
             state_tolerance: self.state_tolerance,
             clearance: self.clearance,
             acceleration: self.acceleration,
+            jerk: self.jerk,
         }
     }
 
@@ -122,10 +127,36 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         Ok(self)
     }
 
-    /// The same problem without acceleration limits.
+    /// The same problem without acceleration limits (and so without jerk limits).
     pub fn without_acceleration_limits(mut self) -> Self {
         self.acceleration = None;
+        self.jerk = None;
         self
+    }
+
+    /// The same problem with joint jerk limits (see [`crate::motion`]): each tick's joint
+    /// acceleration within j·Ts of the previous tick's
+    /// ([`Motion::joint_accelerations`]), giving way to the hard and acceleration limits.
+    /// They need acceleration limits: without them, or with an entry that is not > 0,
+    /// [`CoreError::InvalidParameter`] naming `joint_jerk` (the problem unchanged).
+    pub fn with_jerk_limits(mut self, limits: JerkLimits<N>) -> Result<Self, CoreError> {
+        let limits = limits.validated()?;
+        if self.acceleration.is_none() {
+            return Err(CoreError::InvalidParameter { name: "joint_jerk" });
+        }
+        self.jerk = Some(limits);
+        Ok(self)
+    }
+
+    /// The same problem without jerk limits.
+    pub fn without_jerk_limits(mut self) -> Self {
+        self.jerk = None;
+        self
+    }
+
+    /// The jerk limits, if any.
+    pub fn jerk_limits(&self) -> Option<&JerkLimits<N>> {
+        self.jerk.as_ref()
     }
 
     /// The acceleration limits, if any.
@@ -134,8 +165,8 @@ impl<const N: usize, O> TrackingProblem<N, O> {
     }
 
     /// Checks the velocity a tick starts from: finite joint velocities
-    /// (`joint_velocity`) and a finite base command of the robot's base kind or
-    /// [`BaseCommand::None`] (`base_velocity`).
+    /// (`joint_velocity`), finite previous joint accelerations (`acceleration`) and a finite
+    /// base command of the robot's base kind or [`BaseCommand::None`] (`base_velocity`).
     pub fn check_velocity(&self, velocity: &Motion<N>) -> Result<(), CoreError> {
         let dof = self.robot.dof();
         if !velocity.joint_velocities[..dof]
@@ -144,6 +175,14 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         {
             return Err(CoreError::InvalidParameter {
                 name: "joint_velocity",
+            });
+        }
+        if !velocity.joint_accelerations[..dof]
+            .iter()
+            .all(|a| a.is_finite())
+        {
+            return Err(CoreError::InvalidParameter {
+                name: "acceleration",
             });
         }
         let kind_ok = matches!(

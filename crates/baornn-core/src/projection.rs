@@ -15,7 +15,9 @@
 //! With acceleration limits ([`crate::motion`]) the joint box is also cut to the velocities
 //! within a_max·Ts of the previous ones (and the braking condition near a position limit),
 //! and the base goes through [`Base::project_limited`](mm_kinematics::Base::project_limited)
-//! around the previous command. The solvers then start the tick from
+//! around the previous command. A jerk limit cuts the joint box further, to the velocities
+//! whose acceleration is within j·Ts of the previous tick's, where the hard and
+//! acceleration limits allow it. The solvers then start the tick from
 //! [`FeasibleSet::start`] instead of Θ_k.
 //!
 //! The clearance constraint ([`ClearanceConstraint`](crate::ClearanceConstraint)) is not a
@@ -27,7 +29,7 @@
 use mm_kinematics::collision::{clearance, clearance_at_least};
 use mm_kinematics::{BaseCommand, CartPose, PoseRows, RobotState, Width};
 
-use crate::motion::{braking_speed, joint_velocity_range, Motion};
+use crate::motion::{braking_speed, jerk_velocity_range, joint_velocity_range, Motion};
 use crate::objective::TipPosition;
 use crate::problem::TrackingProblem;
 
@@ -81,6 +83,7 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
         let mut lower = arm.lower();
         let mut upper = arm.upper();
         let accel = problem.acceleration_limits();
+        let jerk = problem.jerk_limits();
         if let Some(limits) = accel {
             let dof = problem.robot().dof();
             for (j, joint) in arm.joints().iter().enumerate().take(dof) {
@@ -99,6 +102,27 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
                         v_max.min(braking_speed(a, joint.upper - q, ts)),
                     );
                     joint_velocity_range(hard, velocity.joint_velocities[j], a * ts)
+                };
+                // The jerk limit gives way first: it only cuts what the others leave, the
+                // position limits included (which the braking condition implies, but which
+                // bound a joint without acceleration limit only here).
+                let (u_lo, u_hi) = match jerk {
+                    Some(jerk) if jerk.joint[j] < f64::INFINITY => {
+                        let within = ((joint.lower - q) / ts, (joint.upper - q) / ts);
+                        let left = if within.0 <= u_hi && within.1 >= u_lo {
+                            (u_lo.max(within.0), u_hi.min(within.1))
+                        } else {
+                            (u_lo, u_hi)
+                        };
+                        jerk_velocity_range(
+                            left,
+                            velocity.joint_velocities[j],
+                            velocity.joint_accelerations[j],
+                            jerk.joint[j],
+                            ts,
+                        )
+                    }
+                    _ => (u_lo, u_hi),
                 };
                 // Clamped into the position limits as they are (rounding of q + u·Ts).
                 lower[j] = (q + u_lo * ts).clamp(joint.lower, joint.upper);

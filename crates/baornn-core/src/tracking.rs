@@ -86,8 +86,8 @@ where
 }
 
 /// [`track`] from `initial` moving at `initial_velocity`: each tick is given the previous
-/// tick's end velocities (joint velocities and base command) as its velocity, which the
-/// acceleration limits of the problem refer to. `initial` may be a measured state: it is
+/// tick's end velocities (joint velocities and base command) and its joint accelerations as
+/// its velocity, which the acceleration (and jerk) limits of the problem refer to. `initial` may be a measured state: it is
 /// admitted first ([`TrackingProblem::admit_state`]: joints within the problem's state
 /// tolerance of a limit clamped onto it, the heading wrapped to (−π, π]).
 pub fn track_from<const N: usize, O, S, T, F>(
@@ -158,7 +158,8 @@ where
         let out = solver.tick_from(problem, &state, &velocity, &goal)?;
         let from = state;
         state = out.state;
-        velocity = Motion::new(out.joint_velocities_end, out.base_command);
+        velocity = Motion::new(out.joint_velocities_end, out.base_command)
+            .with_joint_accelerations(out.joint_accelerations);
         // One pass for both; its position is `forward`'s, bit for bit.
         let (tip, tip_rotation) = problem.robot().forward_rotation(&state);
         let error = tip - reference;
