@@ -501,12 +501,14 @@ class Controller:
         state: _ArrayLike | None = None,
         obstacles: Sequence[_Obstacle] | None = None,
         velocity: _ArrayLike | None = None,
+        acceleration: _ArrayLike | None = None,
     ) -> StepResult:
         """One tick; state= is the measured state (admitted: joints within state_tolerance
         of a limit clamped onto it, the heading wrapped to (-pi, pi]; the random stream continues);
         obstacles= replaces the obstacles from this tick on; velocity= the measured velocity
         (base command then joints, or joints alone) the acceleration limits refer to
-        (default: the last command)."""
+        (default: the last command); acceleration= the joint accelerations (m,) a jerk
+        limit (joint_jerk=) refers to (default: the last tick's, velocity= given or not)."""
     def set_obstacles(self, obstacles: Sequence[_Obstacle], clearance: float | None = None) -> None:
         """Replaces the obstacles (at most 16) for the ticks to come; clearance= a new margin."""
     @property
@@ -518,6 +520,9 @@ class Controller:
     @property
     def velocity(self) -> _FloatArray:
         """The velocity the next tick starts from: base command (k,) then joint velocities (m,)."""
+    @property
+    def acceleration(self) -> _FloatArray:
+        """The joint accelerations (m,) the next tick's jerk limit refers to: the last tick's."""
     @property
     def tip(self) -> _FloatArray: ...
     @property

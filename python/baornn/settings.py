@@ -22,7 +22,7 @@ controller is built, and its error names the field and its valid range::
     ValueError: iterations: parameter `iterations` is out of range: must be an int >= 1
 
 The task, obstacle and limit keywords (``task=``, ``obstacles=``, ``joint_acceleration=``,
-``max_duration=``, ...) stay keywords of the call, since they belong to the problem rather
+``joint_jerk=``, ``max_duration=``, ...) stay keywords of the call, since they belong to the problem rather
 than to one solver. A field given both in the object and as a keyword is an error.
 """
 

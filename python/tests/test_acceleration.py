@@ -1,6 +1,8 @@
 """Acceleration limits from Python: a step target 0.5 m away tracked within the limits, the
 velocity a tick starts from (initial, measured, reset), the run's accelerations, the
-velocity plot, and bad input (ValueError naming the argument, nothing changed)."""
+velocity plot, and bad input (ValueError naming the argument, nothing changed). The jerk
+limit: the acceleration flips it removes on the paper circle, the accelerations a
+Controller keeps, and its bad input."""
 
 from __future__ import annotations
 
@@ -153,3 +155,91 @@ def test_the_velocity_plot_draws(robot, tmp_path):
     fixed = baornn.track(baornn.iiwa14(base=baornn.FixedBase()), path, duration=0.2,
                          solver="dls")
     assert len(plot.velocities(fixed).get_axes()) == 2
+
+
+# --- the jerk limit ---------------------------------------------------------------------------
+
+#: j = 0.25·2·a_max/Ts = 100 rad/s³: j·Ts = a_max/2, a full flip of 2·a_max takes 4 ticks.
+JERK = 0.25 * 2 * A / TS
+
+
+def flips_and_excess(run, jerk=None):
+    """Settled ticks (t >= 2 s) where some joint's acceleration changes by >= 1.9·a_max from
+    the tick before, and those where it changes by more than jerk·Ts."""
+    acc = run.joint_acceleration
+    change = np.abs(np.diff(np.vstack([np.zeros(acc.shape[1]), acc]), axis=0))
+    settled = run.t >= 2.0 - 1e-9
+    flips = int((change[settled] >= 1.9 * A).any(axis=1).sum())
+    excess = None if jerk is None else int(
+        (change[settled] > jerk * TS * (1 + 1e-9)).any(axis=1).sum())
+    return flips, excess
+
+
+@pytest.mark.parametrize("solver,flips,limit", [
+    # Measured over 1801 settled ticks, seed 0: without the jerk limit BAORNN 1163 and DLS
+    # 837 flips; with it 0 and 1, and 0 and 6 ticks beyond j·Ts (DLS braking towards a
+    # position limit, where the hard limit wins).
+    ("baornn", 1163, (0, 0)),
+    ("dls", 837, (1, 6)),
+])
+def test_a_jerk_limit_removes_the_acceleration_flips(robot, solver, flips, limit):
+    path = baornn.paper_trajectories()["circle"]
+    kw = dict(duration=20.0, solver=solver, seed=0, joint_acceleration=A)
+    assert flips_and_excess(baornn.track(robot, path, **kw)) == (flips, None)
+    run = baornn.track(robot, path, joint_jerk=JERK, **kw)
+    got_flips, excess = flips_and_excess(run, JERK)
+    assert got_flips <= limit[0] and excess <= limit[1], (got_flips, excess)
+    assert np.abs(run.joint_acceleration).max() <= A * (1 + 1e-6)
+    assert run.params["joint_jerk"] == [JERK]
+    # Tracking holds (settled mean 6.5 mm for BAORNN, 23.9 mm for DLS; 10.6 and 29.8 without).
+    assert run.position_error[run.t >= 2.0].mean() < 0.03
+
+
+def test_a_controller_keeps_the_last_accelerations(robot):
+    path = baornn.paper_trajectories()["circle"]
+    kw = dict(solver="dls", joint_acceleration=A, joint_jerk=[JERK] * robot.dof)
+    run = baornn.track(robot, path, duration=0.3, **kw)
+    c = baornn.Controller(robot, **kw)
+    np.testing.assert_array_equal(c.acceleration, np.zeros(robot.dof))
+    for k in range(len(run.t)):
+        res = c.step(path(run.t[k]))
+        np.testing.assert_array_equal(res.state, run.states[k])
+        np.testing.assert_array_equal(c.acceleration, res.joint_accelerations)
+    # A measured velocity keeps the last accelerations; acceleration= replaces them.
+    last = c.acceleration
+    target = path(run.t[-1] + TS)
+    res = c.step(target, velocity=c.velocity)
+    assert np.all(np.abs(res.joint_accelerations - last) <= JERK * TS + 1e-9)
+    res = c.step(target, velocity=np.zeros(robot.dof), acceleration=np.zeros(robot.dof))
+    assert np.all(np.abs(res.joint_accelerations) <= JERK * TS + 1e-9)
+    c.reset()
+    np.testing.assert_array_equal(c.acceleration, np.zeros(robot.dof))
+
+
+def test_a_bad_previous_acceleration_changes_nothing(robot):
+    c = baornn.Controller(robot, solver="dls", joint_acceleration=A, joint_jerk=JERK)
+    target, _ = step_target(robot)
+    c.step(target)
+    state, acceleration, ticks = c.state, c.acceleration, c.ticks
+    for bad in ([0.0] * 4, [NAN] * robot.dof, "fast"):
+        with pytest.raises((ValueError, TypeError), match="acceleration"):
+            c.step(target, acceleration=bad)
+    np.testing.assert_array_equal(c.state, state)
+    np.testing.assert_array_equal(c.acceleration, acceleration)
+    assert c.ticks == ticks
+
+
+@pytest.mark.parametrize("kw,message", [
+    (dict(joint_jerk=100.0), "needs joint_acceleration"),
+    (dict(joint_jerk=100.0, wheel_acceleration=ALPHA), "needs joint_acceleration"),
+    (dict(joint_acceleration=A, joint_jerk=0.0), "> 0"),
+    (dict(joint_acceleration=A, joint_jerk=-1.0), "> 0"),
+    (dict(joint_acceleration=A, joint_jerk=NAN), "> 0"),
+    (dict(joint_acceleration=A, joint_jerk=[1.0, 2.0]), "one per joint"),
+])
+def test_bad_jerk_limits_are_value_errors(robot, kw, message):
+    _, path = step_target(robot)
+    with pytest.raises(ValueError, match=f"joint_jerk: .*{message}"):
+        baornn.track(robot, path, duration=0.1, **kw)
+    with pytest.raises(ValueError, match=f"joint_jerk: .*{message}"):
+        baornn.Controller(robot, **kw)

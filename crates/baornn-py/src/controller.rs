@@ -70,6 +70,10 @@ type State = RobotState<CAPACITY>;
 /// command per tick around the velocity the tick starts from: the last command, or
 /// `step(..., velocity=measured)`. `initial_velocity` (base command then joint velocities,
 /// or the joint velocities alone) is the velocity of the first tick; default at rest.
+/// `joint_jerk` (rad/s³, one value or one per joint; needs `joint_acceleration`) bounds the
+/// change of each joint's acceleration per tick to `joint_jerk`·ts around the last tick's
+/// accelerations (`Controller.acceleration`), giving way where the position, velocity and
+/// braking limits leave no room for it.
 #[pyclass(name = "Controller", module = "baornn")]
 pub struct PyController {
     robot: Py<PyMobileManipulator>,
@@ -78,7 +82,8 @@ pub struct PyController {
     solver: Solver,
     initial: State,
     state: State,
-    /// The velocity the next tick starts from: the last tick's commands (at rest at first).
+    /// The velocity the next tick starts from: the last tick's commands and accelerations
+    /// (at rest at first).
     velocity: Motion<CAPACITY>,
     ticks: u64,
     stall: StallDetector,
@@ -103,7 +108,8 @@ impl PyController {
             .tick_from(&self.problem, &from, &velocity, target)
             .map_err(|e| core_error("target", e))?;
         self.state = out.state;
-        self.velocity = Motion::new(out.joint_velocities_end, out.base_command);
+        self.velocity = Motion::new(out.joint_velocities_end, out.base_command)
+            .with_joint_accelerations(out.joint_accelerations);
         self.ticks += 1;
         let tip = self.problem.robot().forward(&out.state);
         let stall = self.stall.update(
@@ -152,6 +158,26 @@ impl PyController {
         self.config = config;
         Ok(())
     }
+}
+
+/// `acceleration=` of `step`: m finite joint accelerations.
+fn read_accelerations(dof: usize, obj: &Bound<'_, PyAny>) -> PyResult<[f64; CAPACITY]> {
+    let values = read_any_vector(obj, "acceleration")?;
+    if values.len() != dof {
+        return Err(crate::args::value_error(
+            "acceleration",
+            format!("expected {dof} joint accelerations, got {}", values.len()),
+        ));
+    }
+    if let Some(a) = values.iter().find(|a| !a.is_finite()) {
+        return Err(crate::args::value_error(
+            "acceleration",
+            format!("must be finite, got {a}"),
+        ));
+    }
+    let mut out = [0.0; CAPACITY];
+    out[..dof].copy_from_slice(&values);
+    Ok(out)
 }
 
 /// The one admission rule for a measured state, at every entry point (`Controller(state=)`,
@@ -229,11 +255,16 @@ impl PyController {
     /// starts from it instead of the last result, and the random stream simply continues
     /// (a closed loop). With `velocity=` (the measured velocity: base command then joint
     /// velocities, k + m, or the m joint velocities with the base at rest) the acceleration
-    /// limits refer to it instead of the last command. On bad input nothing changes.
+    /// limits refer to it instead of the last command. With `acceleration=` (m joint
+    /// accelerations, rad/s²) a jerk limit (`joint_jerk=`) refers to it instead of the last
+    /// tick's accelerations, which it keeps otherwise, `velocity=` given or not: a measured
+    /// velocity seldom comes with its acceleration, and zero in its place would hold every
+    /// tick's acceleration within `joint_jerk`·ts of zero. On bad input nothing changes.
     ///
     /// `obstacles` (a list of shapes, as `set_obstacles` takes) replaces the obstacles from
     /// this tick on, before it is solved: the caller moves them between ticks this way.
-    #[pyo3(signature = (target, rotation=None, state=None, obstacles=None, velocity=None))]
+    #[pyo3(signature = (target, rotation=None, state=None, obstacles=None, velocity=None, acceleration=None))]
+    #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
         py: Python<'_>,
@@ -242,6 +273,7 @@ impl PyController {
         state: Option<&Bound<'_, PyAny>>,
         obstacles: Option<&Bound<'_, PyAny>>,
         velocity: Option<&Bound<'_, PyAny>>,
+        acceleration: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyStepResult> {
         let mut t = [0.0; 3];
         read_vector(target, "target", &mut t)?;
@@ -253,13 +285,17 @@ impl PyController {
             Some(s) => admit_measured(self.robot.get(), &self.problem, s, "state")?,
             None => self.state,
         };
-        let velocity = match velocity.filter(|v| !v.is_none()) {
+        let mut velocity = match velocity.filter(|v| !v.is_none()) {
             Some(v) => {
                 let values = read_any_vector(v, "velocity")?;
                 read_motion(self.problem.robot(), &values, "velocity")?
+                    .with_joint_accelerations(self.velocity.joint_accelerations)
             }
             None => self.velocity,
         };
+        if let Some(a) = acceleration.filter(|a| !a.is_none()) {
+            velocity.joint_accelerations = read_accelerations(self.dof(), a)?;
+        }
         let goal = Target {
             position: Vector3::from(t),
             rotation,
@@ -358,6 +394,13 @@ impl PyController {
     #[getter]
     fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array1(py, &motion_values(self.problem.robot(), &self.velocity))
+    }
+
+    /// The joint accelerations (m,) the next tick's jerk limit refers to: the last tick's
+    /// (`StepResult.joint_accelerations`), zeros at first and after `reset`.
+    #[getter]
+    fn acceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, &self.velocity.joint_accelerations[..self.dof()])
     }
 
     /// Tip position of the current state (3,).

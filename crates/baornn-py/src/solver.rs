@@ -2,7 +2,7 @@
 //! (`BaornnParams`, `PsoParams`), checked before anything is built.
 
 use baornn_core::CLEARANCE_SHAPES;
-use baornn_core::{AccelerationLimits, ClearanceConstraint, Motion};
+use baornn_core::{AccelerationLimits, ClearanceConstraint, JerkLimits, Motion};
 use baornn_core::{
     Baornn, BaornnParams, CoreError, Dls, DlsParams, IterationScaling, OrientationMode, Pso,
     PsoParams, StepRule, TaskObjective, TrackingProblem, TrackingSolver,
@@ -22,9 +22,10 @@ pub const SWARM_CAPACITY: usize = 128;
 /// The solvers `solver=` accepts: the paper's method, its reference, and a Jacobian baseline.
 pub const SOLVERS: [&str; 3] = ["baornn", "pso", "dls"];
 
-const COMMON_PARAMS: [&str; 14] = [
+const COMMON_PARAMS: [&str; 15] = [
     "joint_velocity_limits",
     "joint_acceleration",
+    "joint_jerk",
     "wheel_acceleration",
     "initial_velocity",
     "task",
@@ -129,6 +130,9 @@ pub(crate) struct SolverConfig {
     pub joint_acceleration: Option<Vec<f64>>,
     /// `wheel_acceleration=`, rad/s² (see [`baornn_core::AccelerationLimits`]).
     pub wheel_acceleration: Option<f64>,
+    /// `joint_jerk=` (one value for every joint, or one per joint), rad/s³ (see
+    /// [`baornn_core::JerkLimits`]); needs `joint_acceleration=`.
+    pub joint_jerk: Option<Vec<f64>>,
     /// `initial_velocity=`: [base command (k), joint velocities (m)] or the m joint
     /// velocities alone; checked against the robot by [`SolverConfig::initial_velocity`].
     pub initial_velocity: Option<Vec<f64>>,
@@ -343,6 +347,7 @@ impl SolverConfig {
             skip_links_without_shapes: false,
             joint_acceleration: None,
             wheel_acceleration: None,
+            joint_jerk: None,
             initial_velocity: None,
             state_tolerance: crate::robot::STATE_TOLERANCE,
         };
@@ -442,12 +447,20 @@ impl SolverConfig {
                     check_accelerations(name, &[a])?;
                     self.wheel_acceleration = Some(a);
                 }
+                "joint_jerk" if !none => {
+                    let j = match value.extract::<f64>() {
+                        Ok(j) => vec![j],
+                        Err(_) => read_any_vector(&value, name)?,
+                    };
+                    check_accelerations(name, &j)?;
+                    self.joint_jerk = Some(j);
+                }
                 "initial_velocity" if !none => {
                     self.initial_velocity = Some(read_any_vector(&value, name)?);
                 }
                 "rotation_weight" | "posture_weight" | "base_weight" | "axis" | "posture"
                 | "max_duration" | "obstacles" | "clearance" | "joint_acceleration"
-                | "wheel_acceleration" | "initial_velocity" => {}
+                | "wheel_acceleration" | "joint_jerk" | "initial_velocity" => {}
                 "skip_links_without_shapes" => {
                     self.skip_links_without_shapes = value
                         .extract::<bool>()
@@ -608,35 +621,57 @@ impl SolverConfig {
     }
 
     /// The problem with the limits of `joint_acceleration=` / `wheel_acceleration=`, if any
-    /// (the one not given is unlimited).
+    /// (the one not given is unlimited), and of `joint_jerk=`, which needs
+    /// `joint_acceleration=`.
     fn with_acceleration(
         &self,
         robot: &MobileManipulator<CAPACITY>,
         problem: Problem,
     ) -> PyResult<Problem> {
+        if self.joint_jerk.is_some() && self.joint_acceleration.is_none() {
+            return Err(value_error(
+                "joint_jerk",
+                "needs joint_acceleration= (the jerk limit bounds the change of the joint \
+                 accelerations, which only acceleration limits bound)",
+            ));
+        }
         if self.joint_acceleration.is_none() && self.wheel_acceleration.is_none() {
             return Ok(problem);
         }
         let dof = robot.dof();
-        let mut joint = [f64::INFINITY; CAPACITY];
-        match self.joint_acceleration.as_deref() {
-            None => {}
-            Some([a]) => joint[..dof].fill(*a),
-            Some(a) if a.len() == dof => joint[..dof].copy_from_slice(a),
-            Some(a) => {
-                return Err(value_error(
-                    "joint_acceleration",
-                    format!(
-                        "expected one value or {dof} (one per joint), got {}",
-                        a.len()
-                    ),
-                ))
+        let per_joint = |name: &str, values: &[f64]| -> PyResult<[f64; CAPACITY]> {
+            let mut joint = [f64::INFINITY; CAPACITY];
+            match values {
+                [a] => joint[..dof].fill(*a),
+                a if a.len() == dof => joint[..dof].copy_from_slice(a),
+                a => {
+                    return Err(value_error(
+                        name,
+                        format!(
+                            "expected one value or {dof} (one per joint), got {}",
+                            a.len()
+                        ),
+                    ))
+                }
             }
-        }
+            Ok(joint)
+        };
+        let joint = match self.joint_acceleration.as_deref() {
+            None => [f64::INFINITY; CAPACITY],
+            Some(a) => per_joint("joint_acceleration", a)?,
+        };
         let wheel = self.wheel_acceleration.unwrap_or(f64::INFINITY);
         let limits = AccelerationLimits::new(joint, wheel).map_err(|e| core_error("params", e))?;
-        problem
+        let problem = problem
             .with_acceleration_limits(limits)
+            .map_err(|e| core_error("params", e))?;
+        let Some(jerk) = self.joint_jerk.as_deref() else {
+            return Ok(problem);
+        };
+        let limits =
+            JerkLimits::new(per_joint("joint_jerk", jerk)?).map_err(|e| core_error("params", e))?;
+        problem
+            .with_jerk_limits(limits)
             .map_err(|e| core_error("params", e))
     }
 
@@ -729,6 +764,7 @@ impl SolverConfig {
         d.set_item("joint_velocity_limits", self.joint_velocity_limits)?;
         d.set_item("joint_acceleration", self.joint_acceleration.clone())?;
         d.set_item("wheel_acceleration", self.wheel_acceleration)?;
+        d.set_item("joint_jerk", self.joint_jerk.clone())?;
         d.set_item("state_tolerance", self.state_tolerance)?;
         match self.kind {
             SolverKind::Baornn => {
