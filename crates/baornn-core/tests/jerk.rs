@@ -108,6 +108,10 @@ fn random_case(rng: &mut Rng, k: usize) -> Case {
                 omega: rng.random_range(-mw..=mw),
             }))
         }
+        Base::Rail(r) => {
+            let m = r.max_speed;
+            BaseCommand::Rail(rng.random_range(-m..=m))
+        }
     };
     let previous = Motion::new(velocities, base).with_joint_accelerations(accelerations);
     let accel = plain.with_acceleration_limits(limits).unwrap();
