@@ -150,9 +150,11 @@ def _physics_failures(m):
     return out
 
 
-# Fails with the controller of main at 1d34dfa (docs/notes/physics-baseline.md): the defaults
-# do not yet give executable commands (issue 21 items 3-5, branch exec-commands). Strict: a
-# pass is reported, so that the mark goes when the controller work lands.
+# Fails today (docs/notes/physics-baseline.md, BENCHMARKS.md "Physics"): at the defaults, 5 s
+# on the circle, DLS settles at about 10 mm, BAORNN and PSO at tens of mm with some joint at
+# its torque limit for 13-40 % of the time; even with joint_acceleration=40,
+# wheel_acceleration=40 (not the default) DLS is at 1.5 mm and BAORNN's torques saturate
+# 8-11 % of the time. Strict: a pass is reported, so that the mark goes when it holds.
 _NOT_YET = pytest.mark.xfail(
     strict=True, reason="issue 21 items 3-5: the solvers' defaults are not executable yet")
 
@@ -319,12 +321,15 @@ def test_rail_carriage_drives_along_its_heading():
     # The rail's DLS commands hit v_max (0.5 m/s) at first and the carriage servo lags them:
     # settled max g 14.9 mm, mean 4.1 mm (the fixed base: 2.7 mm, 0.3 mm).
     "rail",
-    # DLS drives the simulated omnidirectional base in a limit cycle (vy +-1 m/s, full scale,
-    # every few ticks; 10-100 mm off a fixed target for 3 s): its base commands have no
-    # acceleration limit, and a real base's servo lags them.
+    # DLS drives the simulated omnidirectional base in a limit cycle (vx, vy +-1 m/s, full
+    # scale, every few ticks; settled max 35 mm): its base commands have no acceleration
+    # limit, and the base's servo lags them (wheel_acceleration=10 brings it to 6 mm).
     pytest.param("omni", marks=_NOT_YET),
-    # TIAGo: the DLS stops 81 mm short from t = 0.3 s on, its torso at its lower limit and
-    # every command ~0 (kinematically it creeps on, to 11 mm at 1 s): issue 21 item 4.
+    # TIAGo: the DLS stops 53-58 mm short from t = 0.3 s on, every command ~0 (kinematically
+    # it creeps on, to 11 mm at 1 s). From the exact home state (torso and arm_1 on their
+    # lower limits) the DLS turns the base at 4.4 rad/s; from the measured state (the torso
+    # 0.3 mm above its limit) at 0.045: the whole-step scale of a joint a hair inside its
+    # bound. Fixing only such joints (a near-bound active set) did not move TIAGo (52.9 mm).
     pytest.param("tiago", marks=_NOT_YET),
 ])
 def test_every_base_kind_runs_closed_loop(name):

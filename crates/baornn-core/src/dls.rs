@@ -468,7 +468,7 @@ pub const PLAIN_BACKOFFS: u32 = 4;
 /// to, and one joint braking towards a position limit has almost no room. Scaling the whole
 /// step by that joint's α (what the box does otherwise) shrinks every joint's step with it:
 /// the tip falls behind a moving target by more each tick while each tick still improves a
-/// little (issue 21's stall, the error growing past 0.8 m with "improved" on every tick).
+/// little (the error grew past 0.8 m with "improved" on every tick).
 fn saturate_tightest<const R: usize, const N: usize>(
     setup: &StepSetup<'_, N>,
     cols: &TaskColumns<R, N>,
