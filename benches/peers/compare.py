@@ -463,6 +463,10 @@ class BaornnRunner(Runner):
             kw["seed"] = self.seed
         if self.pose:
             kw.update(task="pose", rotation_weight=scenario.rotation_weight)
+        # The peers' differential IK has no acceleration limits: neither does baornn's row
+        # (its defaults have them since they became executable; inf is the controller the
+        # published rows measured, bit for bit).
+        kw.update(joint_acceleration=float("inf"), wheel_acceleration=float("inf"))
         self.controller = baornn.Controller(robot, **kw)
         self.robot, self.base = robot, base
         self.extra = robot.state_size - robot.dof

@@ -184,7 +184,9 @@ def flips_and_excess(run, jerk=None):
 ])
 def test_a_jerk_limit_removes_the_acceleration_flips(robot, solver, flips, limit):
     path = baornn.paper_trajectories()["circle"]
-    kw = dict(duration=20.0, solver=solver, seed=0, joint_acceleration=A)
+    # The wheels unlimited, as measured (the default wheel limit is not the subject here).
+    kw = dict(duration=20.0, solver=solver, seed=0, joint_acceleration=A,
+              wheel_acceleration=float("inf"))
     assert flips_and_excess(baornn.track(robot, path, **kw)) == (flips, None)
     run = baornn.track(robot, path, joint_jerk=JERK, **kw)
     got_flips, excess = flips_and_excess(run, JERK)
@@ -230,8 +232,9 @@ def test_a_bad_previous_acceleration_changes_nothing(robot):
 
 
 @pytest.mark.parametrize("kw,message", [
-    (dict(joint_jerk=100.0), "needs joint_acceleration"),
-    (dict(joint_jerk=100.0, wheel_acceleration=ALPHA), "needs joint_acceleration"),
+    (dict(joint_jerk=100.0, preset="paper"), "needs joint_acceleration"),
+    (dict(joint_jerk=100.0, joint_acceleration=float("inf"),
+          wheel_acceleration=float("inf")), "needs finite joint_acceleration"),
     (dict(joint_acceleration=A, joint_jerk=0.0), "> 0"),
     (dict(joint_acceleration=A, joint_jerk=-1.0), "> 0"),
     (dict(joint_acceleration=A, joint_jerk=NAN), "> 0"),

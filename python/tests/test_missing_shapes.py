@@ -164,8 +164,11 @@ DLS_TRACKS = 0.01
     ("dls", dict(iterations=4, duration=6.5)),
 ])
 def test_every_solver_keeps_the_arm_out_of_the_table(capsuled, solver, kw):
+    # Without acceleration limits the margin is a hard guarantee (every state keeps it);
+    # with them it holds to within what braking sweeps (the test after this one).
     run = baornn.track(capsuled, PATH, solver=solver, seed=3, obstacles=[TABLE],
-                       clearance=MARGIN, **kw)
+                       clearance=MARGIN, joint_acceleration=float("inf"),
+                       wheel_acceleration=float("inf"), **kw)
     # Independently of the clearance code: every sampled point of the arm's segments keeps
     # the capsule radius plus the margin from the box (1e-9 m for rounding).
     nearest = min(_box_distance(_chain_points(capsuled, s)).min() for s in run.states)

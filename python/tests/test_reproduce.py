@@ -158,8 +158,9 @@ def test_log_axes_say_when_g_is_floored(robot):
     # DLS with 8 iterations reaches g = 0 on the rectangle within a second: the log axis
     # draws it at the floor, and its label says so; BAORNN's g stays above it.
     rectangle = baornn.paper_trajectories()["rectangle"]
-    dls = baornn.track(robot, rectangle, duration=1.0, solver="dls", iterations=8)
-    other = baornn.track(robot, rectangle, duration=1.0)
+    dls = baornn.track(robot, rectangle, duration=1.0, solver="dls", iterations=8,
+                       preset="paper")
+    other = baornn.track(robot, rectangle, duration=1.0, preset="paper")
     assert dls.position_error.min() < 1e-12 < other.position_error.min()
     assert "below 1e-12 drawn at 1e-12" in plot.comparison([dls, other]).axes[0].get_ylabel()
     assert "below" in plot.tracking_error(dls).axes[1].get_ylabel()
@@ -245,11 +246,11 @@ def test_physics_rows_beside_table_1(quick):
     assert "Physics rows" in proc.stdout
     data = json.loads((out / "physics.json").read_text())
     rows = data["rows"]
-    # --quick: the circle only, each solver at its defaults, with acceleration limits and at
-    # the paper preset.
+    # --quick: the circle only, each solver at its defaults, without acceleration limits and
+    # at the paper preset.
     assert [(r["trajectory"], r["solver"], r["setting"]) for r in rows] == [
         ("circle", s, setting) for s in ("baornn", "pso", "dls")
-        for setting in ("default", "limited", "paper")
+        for setting in ("default", "unlimited", "paper")
     ]
     for r in rows:
         assert r["ticks"] == 400 and r["completed"], r

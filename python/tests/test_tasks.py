@@ -20,6 +20,10 @@ def robot():
 def circle_down():
     return baornn.paper_trajectories()["circle"].with_rotation(DOWN)
 
+# The kinematic controller's accuracy, without the default acceleration limits (they cost
+# accuracy: docs/limits-and-commands.md gives the figures with them).
+UNLIMITED = dict(joint_acceleration=float("inf"), wheel_acceleration=float("inf"))
+
 
 def settled(values, ts=0.01, settle=2.0):
     return np.asarray(values)[int(round(settle / ts)) - 1 :]
@@ -27,7 +31,7 @@ def settled(values, ts=0.01, settle=2.0):
 
 def test_dls_tracks_the_pose_with_the_tool_down(robot, circle_down):
     run = baornn.track(robot, circle_down, solver="dls", iterations=2, task="pose",
-                       posture=NOMINAL, posture_weight=0.05)
+                       posture=NOMINAL, posture_weight=0.05, **UNLIMITED)
     assert settled(run.position_error).mean() <= 1e-4
     assert settled(run.rotation_error).mean() <= 1e-3
     assert run.tip_rotation.shape == (len(run.position_error), 3, 3)
@@ -41,7 +45,7 @@ def test_dls_tracks_the_pose_with_the_tool_down(robot, circle_down):
 
 def test_dls_aligns_the_tool_axis(robot, circle_down):
     run = baornn.track(robot, circle_down, solver="dls", iterations=2, task="axis",
-                       axis=[0, 0, 1], posture=NOMINAL, posture_weight=0.05)
+                       axis=[0, 0, 1], posture=NOMINAL, posture_weight=0.05, **UNLIMITED)
     assert settled(run.rotation_error).max() <= 1e-3
     axes = run.tip_rotation[:, :, 2]
     cos = settled(axes @ np.array([0.0, 0.0, -1.0]))
@@ -76,7 +80,7 @@ def _closed_loop(robot, seed, noise_seed, ticks=10_000, measure=True):
     """(measured, commanded) states of a closed loop on the circle: each tick measures the
     last commanded state with noise (and a kick every KICK ticks) and steps from it."""
     rng = np.random.default_rng(noise_seed)
-    c = baornn.Controller(robot, solver="baornn", seed=seed)
+    c = baornn.Controller(robot, solver="baornn", seed=seed, **UNLIMITED)
     lower, upper = robot.lower, robot.upper
     path = baornn.paper_trajectories()["circle"]
     last = robot.home()
@@ -118,7 +122,7 @@ def test_closed_loop_with_a_measured_state(robot):
     assert err[calm].mean() <= CLOSED_LOOP_MEAN and err[calm].max() <= CLOSED_LOOP_MAX
     # The random stream continues with state=: two steps from the same measured state toward
     # the same target draw different directions.
-    c = baornn.Controller(robot, solver="baornn", seed=7)
+    c = baornn.Controller(robot, solver="baornn", seed=7, **UNLIMITED)
     home, target = robot.home(), [1.0, 0.0, 1.0]
     s1, s2, s3 = (c.step(target, state=home).state - home for _ in range(3))
     assert not np.array_equal(s1, s2) and not np.array_equal(s2, s3)
@@ -156,7 +160,7 @@ def test_step_reports_commands_and_status(robot):
 
 def test_pose_controller(robot):
     c = baornn.Controller(robot, solver="dls", iterations=2, task="pose",
-                          posture=NOMINAL, posture_weight=0.05)
+                          posture=NOMINAL, posture_weight=0.05, **UNLIMITED)
     path = baornn.paper_trajectories()["circle"]
     for k in range(400):
         r = c.step(path((k + 1) * 0.01), rotation=DOWN)

@@ -159,7 +159,10 @@ def test_tracking_converges_and_metrics_agree(robot, paths):
 
 
 def test_baornn_never_worsens_within_a_tick(robot, paths):
-    ctl = baornn.Controller(robot, seed=4)
+    # Without acceleration limits a tick starts at Θ_k; with them it starts where braking
+    # allows (FeasibleSet::start), which may be worse than Θ_k.
+    ctl = baornn.Controller(robot, seed=4, joint_acceleration=float("inf"),
+                            wheel_acceleration=float("inf"))
     traj = paths["rhodonea"]
     for k in range(200):
         target = traj((k + 1) * 0.01)

@@ -4,7 +4,8 @@
 //! a tick may change each joint velocity by at most a_max·Ts and each wheel speed by at most
 //! α_max·Ts from the velocity it is given ([`Motion`]: the last command, or the measured
 //! velocity). The limits live in P_Ω ([`FeasibleSet`](crate::FeasibleSet)), so every solver
-//! keeps them; off by default (the paper preset is unchanged, bit for bit).
+//! keeps them. `TrackingProblem::new` has none (the paper preset is unchanged, bit for bit);
+//! [`AccelerationLimits::default_for`] gives the defaults of the Python settings.
 //!
 //! Joint box of a tick, velocity u = (θ − θ_k)/Ts of each joint:
 //!
@@ -48,7 +49,7 @@
 //! between the two states is not tested, so the margin holds to within what braking
 //! sweeps between them).
 
-use mm_kinematics::BaseCommand;
+use mm_kinematics::{Base, BaseCommand};
 
 use crate::error::CoreError;
 
@@ -112,6 +113,34 @@ pub struct AccelerationLimits<const N: usize> {
 }
 
 impl<const N: usize> AccelerationLimits<N> {
+    /// The joint limit of the default settings, rad/s² (or m/s² for a prismatic joint). The
+    /// URDF format has no acceleration field, so this is a stated value: it lets a joint
+    /// reverse from its velocity limit (1.3-2.4 rad/s on the iiwa14) in a few ticks of 10 ms,
+    /// where no limit let the DLS reverse wheels and joints in one.
+    pub const DEFAULT_JOINT: f64 = 40.0;
+    /// The wheel limit of the default settings for wheel speeds (a cart's wheels, mecanum
+    /// wheels), rad/s²: 4 m/s² at the rim of the built-in cart's 0.1 m wheels.
+    pub const DEFAULT_WHEEL: f64 = 40.0;
+    /// The default for a base commanded in body velocity (an omnidirectional base without
+    /// wheels, m/s² and rad/s²; a rail's carriage, m/s²): the same 4 m/s² as the cart's rim
+    /// (40 m/s² there drove the simulated omnidirectional base in a ±1 m/s limit cycle).
+    pub const DEFAULT_BODY: f64 = 4.0;
+
+    /// The limits of the default settings for a robot on `base`: [`DEFAULT_JOINT`](Self::DEFAULT_JOINT)
+    /// on every joint and [`DEFAULT_WHEEL`](Self::DEFAULT_WHEEL) or
+    /// [`DEFAULT_BODY`](Self::DEFAULT_BODY), by what the base's command bounds.
+    pub fn default_for(base: &Base) -> Self {
+        let wheel = match base {
+            Base::DiffDrive(_) => Self::DEFAULT_WHEEL,
+            Base::Omni(o) if o.mecanum.is_some() => Self::DEFAULT_WHEEL,
+            _ => Self::DEFAULT_BODY,
+        };
+        Self {
+            joint: [Self::DEFAULT_JOINT; N],
+            wheel,
+        }
+    }
+
     /// Checked limits: every entry positive (`f64::INFINITY` for none); a negative, zero or
     /// NaN entry is [`CoreError::InvalidParameter`] naming `joint_acceleration` or
     /// `wheel_acceleration`.

@@ -692,6 +692,17 @@ impl SolverConfig {
             Some(a) => per_joint("joint_acceleration", a)?,
         };
         let wheel = self.wheel_acceleration.unwrap_or(f64::INFINITY);
+        // inf everywhere is no limit at all: the problem without them, bit for bit.
+        if wheel == f64::INFINITY && joint[..dof].iter().all(|a| *a == f64::INFINITY) {
+            if self.joint_jerk.is_some() {
+                return Err(value_error(
+                    "joint_jerk",
+                    "needs finite joint_acceleration= (the jerk limit bounds the change of the \
+                     joint accelerations, which only acceleration limits bound)",
+                ));
+            }
+            return Ok(problem);
+        }
         let limits = AccelerationLimits::new(joint, wheel).map_err(|e| core_error("params", e))?;
         let problem = problem
             .with_acceleration_limits(limits)
@@ -704,6 +715,19 @@ impl SolverConfig {
         problem
             .with_jerk_limits(limits)
             .map_err(|e| core_error("params", e))
+    }
+
+    /// Fills the acceleration limits not given with the defaults for `robot`
+    /// ([`AccelerationLimits::default_for`]): executable commands unless asked otherwise.
+    /// `preset="paper"` keeps the paper's constraint set, which has none.
+    pub(crate) fn with_default_limits(mut self, robot: &MobileManipulator<CAPACITY>) -> Self {
+        if self.preset.is_none() {
+            let defaults = AccelerationLimits::<CAPACITY>::default_for(robot.base());
+            self.joint_acceleration
+                .get_or_insert_with(|| vec![AccelerationLimits::<CAPACITY>::DEFAULT_JOINT]);
+            self.wheel_acceleration.get_or_insert(defaults.wheel);
+        }
+        self
     }
 
     /// The run's initial velocity for `robot` (at rest without `initial_velocity=`).

@@ -120,7 +120,8 @@ impl TrackJob {
             args.preset,
             args.params,
         )?
-        .with_state_tolerance(args.state_tolerance)?;
+        .with_state_tolerance(args.state_tolerance)?
+        .with_default_limits(&robot.get().inner);
         let r = robot.get();
         let problem = config.problem(r)?;
         let initial = initial_state(r, &problem, args.state)?;

@@ -1,7 +1,7 @@
-"""The physics rows of `python -m baornn reproduce`: each solver at its default setting, with
-acceleration limits (`LIMITED`) and at the paper preset, on the three paper paths, in closed
-loop in the simulation (the built-in iiwa14 on the default 70 kg cart, velocity arm mode,
-physics 1 ms, Ts = 10 ms, seed 0)."""
+"""The physics rows of `python -m baornn reproduce`: each solver at its default setting (with
+its acceleration limits), without acceleration limits (`UNLIMITED`) and at the paper preset,
+on the three paper paths, in closed loop in the simulation (the built-in iiwa14 on the
+default 70 kg cart, velocity arm mode, physics 1 ms, Ts = 10 ms, seed 0)."""
 
 from __future__ import annotations
 
@@ -15,10 +15,10 @@ PATHS = ("circle", "rectangle", "rhodonea")
 from .._baornn import SOLVERS as _SOLVERS  # noqa: E402
 
 SOLVERS = tuple(_SOLVERS)  # the one list, from the Rust module
-SETTINGS = ("default", "limited", "paper")
-# The "limited" setting: the defaults with these acceleration limits (rad/s^2, joints and
-# wheels), with which the DLS tracks at about a millimetre in the simulation.
-LIMITED = {"joint_acceleration": 40.0, "wheel_acceleration": 40.0}
+SETTINGS = ("default", "unlimited", "paper")
+# The "unlimited" setting: the defaults without their acceleration limits, the kinematic
+# controller's commands.
+UNLIMITED = {"joint_acceleration": float("inf"), "wheel_acceleration": float("inf")}
 
 # (key of SimRun.metrics, heading, scale)
 COLUMNS = [
@@ -45,7 +45,7 @@ def physics_rows(duration: float, settle: float = 2.0, progress=None,
         for solver in SOLVERS:
             for setting in SETTINGS:
                 preset = "paper" if setting == "paper" else None
-                limits = LIMITED if setting == "limited" else {}
+                limits = UNLIMITED if setting == "unlimited" else {}
                 r = run(robot, trajectories[path], duration, solver=solver, seed=0,
                         preset=preset, **limits)
                 row = {"trajectory": path, "setting": setting, **r.metrics(settle)}
@@ -78,8 +78,8 @@ def write(rows, out: Path, config: dict) -> list[Path]:
         "Built-in iiwa14 on the default simulated cart (70 kg, `baornn.sim.Chassis()`), "
         f"velocity arm mode, physics {config['physics_dt']:g} s, Ts = {config['ts']:g} s, "
         f"{config['duration']:g} s per run, seed 0, settling window {config['settle']:g} s; "
-        "each solver at its defaults, \"limited\" (the defaults with joint_acceleration=40, "
-        "wheel_acceleration=40) and at preset \"paper\".\n"
+        "each solver at its defaults (joint_acceleration=40, wheel_acceleration=40), "
+        "\"unlimited\" (the defaults with both inf) and at preset \"paper\".\n"
         f"Command: `{config['command']}`\n\n" + markdown(rows) + "\n")
     js = out / "physics.json"
     js.write_text(json.dumps({"config": config, "rows": rows}, indent=2) + "\n")
