@@ -151,10 +151,11 @@ def _physics_failures(m):
 
 
 # Fails today (docs/notes/physics-baseline.md, BENCHMARKS.md "Physics"): at the defaults
-# (acceleration limits on), 5 s on the circle, DLS settles at 3.37 mm (max 8.1 mm, torque at
-# its limit 1.5 % of the time), BAORNN at 15.03 mm (torque 9.7 %), PSO at 5.45 mm (torque
-# 2.5 %); over 20 s DLS is at 1.47 mm. Strict: a pass is reported, so that the mark goes
-# when it holds.
+# (acceleration limits on, servos following the sampled motion), 5 s on the circle, DLS
+# settles at 0.018 mm but some joint is at its torque limit 5.9 % of the time (in the
+# approach from home), BAORNN at 12.2 mm with 36 %, PSO at 4.5 mm with 4.7 %: 40 rad/s² is
+# more than the iiwa14's proximal joints can give. Strict: a pass is reported, so that the
+# mark goes when it holds.
 _NOT_YET = pytest.mark.xfail(
     strict=True, reason="issue 21 items 3-5: the solvers' defaults are not executable yet")
 
@@ -176,14 +177,13 @@ def test_closed_loop_meets_the_must_show(circle_runs, solver):
 
 
 # `run` gives the controller the obstacles and the chassis (two capsules). At the defaults
-# (acceleration limits on) the pillar is still touched: DLS with link 7 for 64 physics steps
-# (the measured state 2.4 mm inside the margin's zero), BAORNN with link 5 for 152 (7.5 mm);
-# without acceleration limits DLS keeps off it (0 steps, clearance >= 6.2 cm) and BAORNN
-# does not (121 steps). The admission rule is viable for the commanded states; the measured
-# arm leaves them by more than the margin's braking slack.
+# (acceleration limits on, the servos following the sampled motion) BAORNN keeps off the
+# pillar (0 steps, clearance >= 9.8 mm at the measured states); DLS touches it with link 7 for
+# 71 physics steps (the measured state 2.1 mm inside): the admission rule is viable for the
+# commanded states, and the measured arm leaves them by more than the braking slack.
 @pytest.mark.parametrize("scenario,solver", [
     pytest.param("pillar", "dls", marks=_NOT_YET),
-    pytest.param("pillar", "baornn", marks=_NOT_YET),
+    ("pillar", "baornn"),
     ("floor", "dls"),
     ("floor", "baornn"),
 ])
@@ -381,3 +381,16 @@ def test_simulate_command_usage_errors(capsys):
         with pytest.raises(SystemExit):
             simulate.main(argv)
         assert needle in capsys.readouterr().err
+
+
+def test_servos_following_the_samples_track_closer():
+    # The servos follow StepResult.sample(t) at the physics rate with its accelerations as
+    # inertial feed-forward (the default), or hold the tick's mean velocity. Measured on the
+    # circle at the defaults, settled over 2-3 s: 0.019 mm against 4.6 mm.
+    robot = baornn.iiwa14()
+    circle = baornn.paper_trajectories()["circle"]
+    err = {}
+    for follow in (True, False):
+        run = sim.run(robot, circle, 3.0, solver="dls", follow_samples=follow)
+        err[follow] = run.metrics(SETTLE)["settled_mean_g"]
+    assert err[True] < 0.1 * err[False] and err[True] < 1e-3, err

@@ -60,6 +60,7 @@ class Plant:
         self.psi = float(state[2])
         self.lower, self.upper = robot.lower, robot.upper
         self._obstacle_index = {int(g): k for k, g in enumerate(self.sim.obstacle_geoms)}
+        self._mass = np.zeros((self.model.nv, self.model.nv))
 
     @property
     def time(self) -> float:
@@ -127,18 +128,28 @@ class Plant:
         """The arm's actuator torques (N m or N) of the last physics step."""
         return self.data.qfrc_actuator[self.sim.dof_adr].copy()
 
-    def command(self, base_command, joint_velocities, q_start, tau) -> None:
-        """Writes the controls for time `tau` into a held command (call after mj_step1)."""
+    def command(self, base_command, joint_velocities, q_start, tau, accelerations=None,
+                position=None) -> None:
+        """Writes the controls for time `tau` into a held command (call after mj_step1).
+        `accelerations` (the commanded joint accelerations) add their inertial feed-forward
+        M(q)·a; `position` is the servo mode's position target (default q_start + v·tau)."""
         sim, d = self.sim, self.data
         d.ctrl[sim.velocity_actuators] = joint_velocities
         # Gravity and Coriolis at the current state (mj_step1 has just computed them), and
         # the joint's viscous friction at the commanded speed: what a robot's own joint
         # controller compensates. Without the latter a velocity servo of the wrist (kv about
         # 0.1 N m s/rad against the URDF's 0.5 damping) would deliver a fifth of its command.
-        d.ctrl[sim.torque_actuators] = (d.qfrc_bias[sim.dof_adr]
-                                        + sim.model.dof_damping[sim.dof_adr] * joint_velocities)
+        torque = (d.qfrc_bias[sim.dof_adr]
+                  + sim.model.dof_damping[sim.dof_adr] * joint_velocities)
+        if accelerations is not None:
+            # The arm's rows of the joint-space mass matrix (mj_step1 has just factored it).
+            mujoco.mj_fullM(self.model, d, self._mass)
+            dof = sim.dof_adr
+            torque = torque + self._mass[np.ix_(dof, dof)] @ np.asarray(accelerations, float)
+        d.ctrl[sim.torque_actuators] = torque
         if sim.arm_mode == "servo":
-            d.ctrl[sim.position_actuators] = q_start + joint_velocities * tau
+            d.ctrl[sim.position_actuators] = (q_start + joint_velocities * tau
+                                              if position is None else position)
         if sim.base == "diff_drive":
             d.ctrl[sim.wheel_actuators] = base_command
         elif sim.base == "omni":
@@ -150,11 +161,14 @@ class Plant:
             d.ctrl[sim.planar_actuators] = base_command
 
     def hold(self, base_command, joint_velocities, duration: float,
-             q_start=None) -> TickPhysics:
+             q_start=None, motion=None) -> TickPhysics:
         """Holds the commands (base command as `StepResult.base_command`, joint velocities)
         for `duration` s (whole physics steps); in the servo arm mode the position servos
-        follow q_start + v t (q_start: the measured joints, clamped, by default). Returns
-        what the physics did meanwhile."""
+        follow q_start + v t (q_start: the measured joints, clamped, by default). With
+        `motion` (a `StepResult.sample`: t in [0, duration] -> its state, joint velocities,
+        accelerations and base command) the servos follow that motion instead, sampled at
+        the middle of each physics step, with its accelerations as inertial feed-forward.
+        Returns what the physics did meanwhile."""
         sim, model, data = self.sim, self.model, self.data
         steps = int(round(duration / self.physics_dt))
         v = np.asarray(joint_velocities, dtype=float)
@@ -163,9 +177,17 @@ class Plant:
         m = len(v)
         out = TickPhysics(np.zeros(m), np.zeros(m, dtype=int))
         effort = sim.effort
+        dt = self.physics_dt
         for s in range(steps):
             mujoco.mj_step1(model, data)
-            self.command(base, v, q0, s * self.physics_dt)
+            if motion is None:
+                self.command(base, v, q0, s * dt)
+            else:
+                at = motion(min((s + 0.5) * dt, duration))
+                self.command(np.asarray(at["base_command"], float),
+                             np.asarray(at["joint_velocities"], float), q0, s * dt,
+                             accelerations=at["joint_accelerations"],
+                             position=np.asarray(at["state"], float)[3:])
             mujoco.mj_step2(model, data)
             tau = np.abs(data.qfrc_actuator[sim.dof_adr]) / effort
             out.torque_ratio = np.maximum(out.torque_ratio, tau)

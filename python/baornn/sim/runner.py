@@ -21,7 +21,8 @@ from .result import SimRun
 def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: float = 0.01,
         seed=None, iterations=None, preset=None, state=None, *, arm_mode: str = "velocity",
         physics_dt: float = 0.001, obstacles=None, clearance=None, chassis=None, servo=None,
-        feed_velocity: bool = False, default_inertia=None, sim_model=None, on_tick=None,
+        feed_velocity: bool = False, follow_samples: bool = True, default_inertia=None,
+        sim_model=None, on_tick=None,
         **params) -> SimRun:
     """Tracks `trajectory` for `duration` seconds (whole ticks of `ts`) in closed loop on
     the MuJoCo model of `robot` (`baornn.sim.build`; or `sim_model`, one built before),
@@ -35,6 +36,10 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
     controller (with `clearance`, its margin); the controller's robot then carries the
     simulated chassis too, as two capsules on its base frame (`chassis_shapes`). feed_velocity: pass the measured velocities
     as `velocity=` (default: the controller's last command, which the issue found stable).
+    follow_samples: the servos follow each tick's motion as `StepResult.sample` gives it at
+    the physics rate, with its accelerations as inertial feed-forward, as a robot's joint
+    controller follows a trajectory (default); False holds the tick's mean velocity, a
+    plain velocity interface.
     on_tick(k, plant, step_result): called after each tick with the `Plant`, e.g. to record.
     """
     if not (math.isfinite(duration) and duration > 0):
@@ -88,7 +93,8 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
         solve = time.perf_counter() - start
         v = np.asarray(res.joint_velocities, dtype=float)
         base_cmd = np.asarray(res.base_command, dtype=float)
-        tick = plant.hold(base_cmd, v, ts, q_start=measured[3:])
+        tick = plant.hold(base_cmd, v, ts, q_start=measured[3:],
+                          motion=res.sample if follow_samples else None)
         for key, n_steps in tick.contact_pairs.items():
             pairs[key] = pairs.get(key, 0) + n_steps
         rec["t"].append(t_next)
