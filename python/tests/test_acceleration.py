@@ -232,7 +232,7 @@ def test_a_bad_previous_acceleration_changes_nothing(robot):
 
 
 @pytest.mark.parametrize("kw,message", [
-    (dict(joint_jerk=100.0, preset="paper"), "needs joint_acceleration"),
+    (dict(joint_jerk=100.0, preset="paper"), "needs finite joint_acceleration"),
     (dict(joint_jerk=100.0, joint_acceleration=float("inf"),
           wheel_acceleration=float("inf")), "needs finite joint_acceleration"),
     (dict(joint_acceleration=A, joint_jerk=0.0), "> 0"),

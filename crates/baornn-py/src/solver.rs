@@ -652,23 +652,13 @@ impl SolverConfig {
     }
 
     /// The problem with the limits of `joint_acceleration=` / `wheel_acceleration=`, if any
-    /// (the one not given is unlimited), and of `joint_jerk=`, which needs
-    /// `joint_acceleration=`.
+    /// (the one not given is unlimited: [`Self::with_default_limits`] fills both unless the
+    /// preset is the paper's), and of `joint_jerk=`, which needs a finite joint limit.
     fn with_acceleration(
         &self,
         robot: &MobileManipulator<CAPACITY>,
         problem: Problem,
     ) -> PyResult<Problem> {
-        if self.joint_jerk.is_some() && self.joint_acceleration.is_none() {
-            return Err(value_error(
-                "joint_jerk",
-                "needs joint_acceleration= (the jerk limit bounds the change of the joint \
-                 accelerations, which only acceleration limits bound)",
-            ));
-        }
-        if self.joint_acceleration.is_none() && self.wheel_acceleration.is_none() {
-            return Ok(problem);
-        }
         let dof = robot.dof();
         let per_joint = |name: &str, values: &[f64]| -> PyResult<[f64; CAPACITY]> {
             let mut joint = [f64::INFINITY; CAPACITY];
@@ -692,15 +682,18 @@ impl SolverConfig {
             Some(a) => per_joint("joint_acceleration", a)?,
         };
         let wheel = self.wheel_acceleration.unwrap_or(f64::INFINITY);
-        // inf everywhere is no limit at all: the problem without them, bit for bit.
-        if wheel == f64::INFINITY && joint[..dof].iter().all(|a| *a == f64::INFINITY) {
-            if self.joint_jerk.is_some() {
-                return Err(value_error(
-                    "joint_jerk",
-                    "needs finite joint_acceleration= (the jerk limit bounds the change of the \
-                     joint accelerations, which only acceleration limits bound)",
-                ));
-            }
+        let unlimited_joints = joint[..dof].iter().all(|a| *a == f64::INFINITY);
+        if self.joint_jerk.is_some() && unlimited_joints {
+            return Err(value_error(
+                "joint_jerk",
+                "needs finite joint_acceleration= (the jerk limit bounds the change of the \
+                 joint accelerations, which only acceleration limits bound; preset=\"paper\" \
+                 and inf have none)",
+            ));
+        }
+        // inf everywhere (or none given, the paper preset) is no limit at all: the problem
+        // without them, bit for bit.
+        if unlimited_joints && wheel == f64::INFINITY {
             return Ok(problem);
         }
         let limits = AccelerationLimits::new(joint, wheel).map_err(|e| core_error("params", e))?;
