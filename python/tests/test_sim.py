@@ -327,7 +327,7 @@ def test_rail_carriage_drives_along_its_heading():
     # limit cycle (vx, vy +-1 m/s, settled max 35 mm); the default 4 m/s² on its body
     # velocity ends it.
     "omni",
-    # TIAGo: the DLS stops 53-58 mm short from t = 0.3 s on, every command ~0 (kinematically
+    # TIAGo: the DLS stops 59-68 mm short from t = 0.3 s on, every command ~0 (kinematically
     # it creeps on, to 11 mm at 1 s). From the exact home state (torso and arm_1 on their
     # lower limits) the DLS turns the base at 4.4 rad/s; from the measured state (the torso
     # 0.3 mm above its limit) at 0.045: the whole-step scale of a joint a hair inside its
