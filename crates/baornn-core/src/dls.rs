@@ -823,6 +823,11 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                 let alpha = box_scale(&setup, &from.q, command_now, &plain);
                 let mut scale = 1.0;
                 for _ in 0..PLAIN_BACKOFFS {
+                    // Each try costs one evaluation: the budget holds here too.
+                    if let Some(reason) = ctx.budget_cut(evaluations, 1) {
+                        cut = Some(reason);
+                        break;
+                    }
                     let (proposal, projected) = propose_step(&plain, alpha, scale, false);
                     scale *= 0.5;
                     if set.has_clearance() && !set.admissible(&proposal) {

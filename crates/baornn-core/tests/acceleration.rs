@@ -591,4 +591,16 @@ fn dls_leaves_rest_next_to_a_singularity_under_acceleration_limits() {
     let after = (target.position - problem.robot().forward(&out.state)).norm();
     println!("error {:.2} mm -> {:.2} mm", before * 1e3, after * 1e3);
     assert!(after < before - 1e-5, "{before} -> {after}");
+    // The fallback's tries count against the evaluation budget like every step: with room
+    // for one iteration (the start, a step and its value) it tries none.
+    let mut tight = Dls::<7>::new(DlsParams {
+        budget: TickBudget {
+            max_evaluations: Some(3),
+            max_duration: None,
+        },
+        ..DlsParams::default()
+    })
+    .unwrap();
+    let out = tight.tick(&problem, &state, &target).unwrap();
+    assert!(out.evaluations <= 3, "{} evaluations", out.evaluations);
 }
