@@ -717,7 +717,7 @@ impl SolverConfig {
         if self.preset.is_none() {
             let defaults = AccelerationLimits::<CAPACITY>::default_for(robot.base());
             self.joint_acceleration
-                .get_or_insert_with(|| vec![AccelerationLimits::<CAPACITY>::DEFAULT_JOINT]);
+                .get_or_insert_with(|| defaults.joint[..robot.dof()].to_vec());
             self.wheel_acceleration.get_or_insert(defaults.wheel);
         }
         self
