@@ -213,6 +213,18 @@ impl<const N: usize> Baornn<N> {
         let mut g = ctx.search_value(&best);
         let g_start = g;
         let mut evaluations = 1u32;
+        // Under acceleration limits the start S brakes; where the starting velocity carries
+        // the robot is the better place to search from while it tracks smoothly.
+        if set.has_acceleration_limits() && ctx.budget_cut(evaluations, 1).is_none() {
+            let (coast, coast_command) = set.coast();
+            if coast != start && set.admissible(coast) {
+                let g_coast = ctx.search_value(coast);
+                evaluations += 1;
+                if g_coast < g {
+                    (best, wheels, g) = (*coast, coast_command, g_coast);
+                }
+            }
+        }
         let mut iterations = 0u32;
         let mut cut = None;
         trace(0, g);

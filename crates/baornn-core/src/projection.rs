@@ -59,6 +59,9 @@ pub struct FeasibleSet<'a, const N: usize, O = TipPosition> {
     /// See [`FeasibleSet::start`].
     start: RobotState<N>,
     start_command: BaseCommand,
+    /// See [`FeasibleSet::coast`].
+    coast: RobotState<N>,
+    coast_command: BaseCommand,
 }
 
 impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
@@ -169,11 +172,23 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             accelerated: accel.is_some(),
             start: *from,
             start_command: problem.robot().base().rest(),
+            coast: *from,
+            coast_command: problem.robot().base().rest(),
         };
         if set.accelerated {
             let mut start = *from;
             set.start_command = set.project(&mut start);
             set.start = start;
+            // Θ_k moved on at the velocity the tick starts from, then projected.
+            let mut coast = *from;
+            let dof = problem.robot().dof();
+            for (q, u) in coast.q.iter_mut().zip(&velocity.joint_velocities).take(dof) {
+                *q += u * ts;
+            }
+            let (values, _) = set.previous.values();
+            coast.cart = problem.robot().base().integrate(from.cart, values, ts).0;
+            set.coast_command = set.project(&mut coast);
+            set.coast = coast;
         }
         // `with_clearance` checked that the model fits the robot, so this cannot fail; were
         // it to, a NaN threshold admits no state but the start (which the solvers never test).
@@ -212,6 +227,16 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
     /// standing still (Θ_k when the robot may stop within the tick). It is always admissible.
     pub fn start(&self) -> (&RobotState<N>, BaseCommand) {
         (&self.start, self.start_command)
+    }
+
+    /// With acceleration limits, the state the tick's starting velocity reaches (Θ_k moved
+    /// on at the previous command for one tick, projected), and its base command: where a
+    /// robot tracking smoothly will be next, so a search seeded there starts next to the
+    /// answer instead of at the braking state [`start`](Self::start). Without acceleration
+    /// limits it is the start, Θ_k at rest. It may not be admissible (see
+    /// [`admissible`](Self::admissible)).
+    pub fn coast(&self) -> (&RobotState<N>, BaseCommand) {
+        (&self.coast, self.coast_command)
     }
 
     /// Whether the problem has a clearance constraint.

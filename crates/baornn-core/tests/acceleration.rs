@@ -604,3 +604,76 @@ fn dls_leaves_rest_next_to_a_singularity_under_acceleration_limits() {
     let out = tight.tick(&problem, &state, &target).unwrap();
     assert!(out.evaluations <= 3, "{} evaluations", out.evaluations);
 }
+
+/// BAORNN under the default limits (as the Python settings build them: joint velocity
+/// limits on, `AccelerationLimits::default_for`) on the paper rectangle. The tick's start S
+/// brakes; the search starts from the better of S and the coasting state
+/// ([`FeasibleSet::coast`]). Measured: settled mean 14.2 mm from the coast, 27.3 mm from S
+/// alone (seed 0).
+#[test]
+fn baornn_searches_from_the_coasting_state_under_acceleration_limits() {
+    let robot = iiwa14::<7>();
+    let limits = AccelerationLimits::default_for(robot.base());
+    let problem = TrackingProblem::new(robot, 0.01)
+        .unwrap()
+        .with_joint_velocity_limits(true)
+        .with_acceleration_limits(limits)
+        .unwrap();
+    let mut baornn = Baornn::<7>::new(BaornnParams::default(), 0).unwrap();
+    let summary = track(
+        &problem,
+        &mut baornn,
+        &Rectangle::paper(),
+        &problem.robot().home(),
+        &TrackingOptions::default(),
+        |_| {},
+    )
+    .unwrap();
+    let settled = summary.metrics.settled.mean_position_error;
+    println!("settled mean {:.3} mm", settled * 1e3);
+    assert!(settled <= 20e-3, "settled mean {settled} m");
+}
+
+/// The coasting state is Θ_k moved on at the starting velocity when that is inside the tick's
+/// box, and the start itself without acceleration limits.
+#[test]
+fn the_coasting_state_moves_on_at_the_starting_velocity() {
+    let robot = iiwa14::<7>();
+    let from = robot.home();
+    let plain = TrackingProblem::new(robot, 0.01).unwrap();
+    let set = FeasibleSet::new(&plain, &from);
+    assert_eq!(set.coast().0, set.start().0);
+    let limited = plain
+        .clone()
+        .with_acceleration_limits(AccelerationLimits::uniform(40.0, 40.0).unwrap())
+        .unwrap();
+    let u = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2, 0.0];
+    let wheels = WheelSpeeds {
+        left: 1.0,
+        right: 0.5,
+    };
+    let motion = Motion::new(u, BaseCommand::Wheels(wheels));
+    let set = FeasibleSet::with_velocity(&limited, &from, &motion);
+    let (coast, command) = set.coast();
+    for (j, uj) in u.iter().enumerate() {
+        assert!(
+            (coast.q[j] - (from.q[j] + uj * 0.01)).abs() < 1e-12,
+            "joint {j}"
+        );
+    }
+    let expected = limited
+        .robot()
+        .base()
+        .integrate(from.cart, [1.0, 0.5, 0.0], 0.01)
+        .0;
+    // The base goes through the projection, which recovers the wheel speeds from the pose
+    // (to about 1e-7 of them here).
+    assert!((coast.cart.x - expected.x).abs() < 1e-9);
+    assert!((coast.cart.psi - expected.psi).abs() < 1e-9);
+    let BaseCommand::Wheels(w) = command else {
+        panic!("{command:?}")
+    };
+    assert!((w.left - wheels.left).abs() < 1e-6 && (w.right - wheels.right).abs() < 1e-6);
+    // S brakes from the same motion, so it is not the coasting state.
+    assert_ne!(set.start().0, coast);
+}
