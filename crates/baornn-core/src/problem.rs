@@ -415,6 +415,90 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         stop
     }
 
+    /// How long the braking that ends at [`stopping_state`](Self::stopping_state) takes, s:
+    /// the longest stopping time of a joint (|u|/a) or of the base (its fastest wheel's, or
+    /// body entry's, or a rail carriage's); 0 without acceleration limits.
+    pub fn braking_time(&self, from: &RobotState<N>, state: &RobotState<N>) -> f64 {
+        self.braking(from, state).0
+    }
+
+    /// Where the robot is `tau` seconds into the braking that ends at
+    /// [`stopping_state`](Self::stopping_state): a joint at velocity u has moved
+    /// u·t − sign(u)·a·t²/2 from `state` (t = min(τ, |u|/a)); the base slows every wheel at
+    /// one rate, keeping the curvature, so it has gone as far as holding its command for
+    /// t − t²/(2·T_base) (t = min(τ, T_base)). `state` itself at τ = 0 or without acceleration
+    /// limits; the stopping state (to rounding) from [`braking_time`](Self::braking_time) on.
+    /// The clearance rule tests states on the way too, so that the way to stop is clear and
+    /// not only where it ends.
+    pub fn braking_state(
+        &self,
+        from: &RobotState<N>,
+        state: &RobotState<N>,
+        tau: f64,
+    ) -> RobotState<N> {
+        let Some(limits) = &self.acceleration else {
+            return *state;
+        };
+        let mut out = *state;
+        // NaN or τ ≤ 0: the state itself.
+        if tau.is_nan() || tau <= 0.0 {
+            return out;
+        }
+        let dof = self.robot.dof();
+        for (j, joint) in self.robot.arm().joints().iter().enumerate().take(dof) {
+            let a = limits.joint[j];
+            let u = (state.q[j] - from.q[j]) / self.ts;
+            if a < f64::INFINITY && u != 0.0 {
+                let t = tau.min(u.abs() / a);
+                let moved = u * t - u.signum() * a * t * t * 0.5;
+                out.q[j] = (state.q[j] + moved).clamp(joint.lower, joint.upper);
+            }
+        }
+        if let (_, Some((values, stop_time))) = self.braking(from, state) {
+            if stop_time > 0.0 {
+                let t = tau.min(stop_time);
+                let held = t - t * t / (2.0 * stop_time);
+                out.cart = self.robot.base().integrate(state.cart, values, held).0;
+            }
+        }
+        out
+    }
+
+    /// The braking time and, for a moving base under a finite limit, its command values and
+    /// stopping time.
+    fn braking(
+        &self,
+        from: &RobotState<N>,
+        state: &RobotState<N>,
+    ) -> (f64, Option<([f64; 3], f64)>) {
+        let Some(limits) = &self.acceleration else {
+            return (0.0, None);
+        };
+        let mut longest = 0.0f64;
+        for (j, a) in limits.joint.iter().enumerate().take(self.robot.dof()) {
+            if *a < f64::INFINITY {
+                let u = (state.q[j] - from.q[j]) / self.ts;
+                longest = longest.max(u.abs() / a);
+            }
+        }
+        let base = self.robot.base();
+        if !(base.moves() && limits.wheel < f64::INFINITY) {
+            return (longest, None);
+        }
+        let command = base.command_between(from.cart, state.cart, self.ts);
+        let (values, n) = command.values();
+        let peak = match (base, command) {
+            (Base::Omni(o), BaseCommand::Body(v)) => match o.mecanum {
+                Some(w) => w.wheel_speeds(v).iter().fold(0.0f64, |a, s| a.max(s.abs())),
+                None => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
+            },
+            (Base::Rail(_), BaseCommand::Rail(v)) => v.abs(),
+            _ => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
+        };
+        let stop_time = peak / limits.wheel;
+        (longest.max(stop_time), Some((values, stop_time)))
+    }
+
     /// The value the solvers search with: the objective at `state`, or with acceleration
     /// limits at its [`stopping_state`](Self::stopping_state), so that a tick does not
     /// speed towards a target it could not stop at (a greedy tick that only sees the next

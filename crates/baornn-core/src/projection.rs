@@ -39,6 +39,10 @@ pub trait Constraint<const N: usize> {
     fn project(&self, state: &mut RobotState<N>) -> BaseCommand;
 }
 
+/// Ticks of braking the clearance rule tests besides the stopping state
+/// ([`TrackingProblem::braking_state`]).
+const BRAKING_TICKS: usize = 3;
+
 /// The states reachable from Θ_k in one tick (see the module docs).
 #[derive(Clone, Debug)]
 pub struct FeasibleSet<'a, const N: usize, O = TipPosition> {
@@ -192,7 +196,7 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
         }
         // `with_clearance` checked that the model fits the robot, so this cannot fail; were
         // it to, a NaN threshold admits no state but the start (which the solvers never test).
-        set.threshold = problem.clearance().map(|c| {
+        let threshold = problem.clearance().map(|c| {
             let distance = |state: &RobotState<N>| {
                 let poses = problem.robot().link_poses(state);
                 clearance(c.model(), &poses, c.obstacles().as_slice())
@@ -204,15 +208,20 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             // S stays admissible under the stopping-state rule of `admissible`.
             let threshold = if set.accelerated && set.start != *from {
                 let stop = problem.stopping_state(from, &set.start);
-                threshold
+                let mut threshold = threshold
                     .zip(distance(&set.start))
                     .zip(distance(&stop))
-                    .map(|((t, s), b)| t.min(s).min(b))
+                    .map(|((t, s), b)| t.min(s).min(b));
+                for on_the_way in set.braking_checks(&set.start) {
+                    threshold = threshold.zip(distance(&on_the_way)).map(|(t, d)| t.min(d));
+                }
+                threshold
             } else {
                 threshold
             };
             threshold.unwrap_or(f64::NAN)
         });
+        set.threshold = threshold;
         set
     }
 
@@ -278,7 +287,30 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             return true;
         }
         let stop = self.problem.stopping_state(&self.from, state);
-        stop == *state || clear(&stop)
+        if stop == *state {
+            return true;
+        }
+        clear(&stop)
+            && self
+                .braking_checks(state)
+                .all(|on_the_way| clear(&on_the_way))
+    }
+
+    /// The states on the way from `state` to its stopping state that the clearance rule
+    /// tests: the next [`BRAKING_TICKS`] ticks of braking (what the ticks after this one start
+    /// from if they can do no better) and a quarter, half and three quarters of the way
+    /// through the braking time.
+    fn braking_checks<'s>(
+        &'s self,
+        state: &'s RobotState<N>,
+    ) -> impl Iterator<Item = RobotState<N>> + 's {
+        let ts = self.problem.ts();
+        let half = 0.5 * self.problem.braking_time(&self.from, state);
+        (1..=BRAKING_TICKS)
+            .map(move |k| k as f64 * ts)
+            .filter(move |tau| *tau < 2.0 * half)
+            .chain([0.5 * half, half, 1.5 * half])
+            .map(move |tau| self.problem.braking_state(&self.from, state, tau))
     }
 
     /// The state Θ_k the tick starts from.

@@ -280,3 +280,60 @@ fn dls_with_the_velocity_damper_goes_round_the_pillar() {
         }
     }
 }
+
+/// Under acceleration limits a state is admitted only if the way to its stopping state is
+/// clear too (`TrackingProblem::braking_state`: the next three ticks of braking and a
+/// quarter, half and three quarters of the braking time). DLS on the paper circle with the
+/// pillar at the Python settings' defaults for the iiwa14: 49.6 mm at the closest (the way
+/// between the states tested is not, hence the 1 mm allowance); with the stopping state
+/// alone tested it came within 29.3 mm.
+#[test]
+fn the_way_to_a_stop_keeps_the_margin_under_acceleration_limits() {
+    let robot = iiwa14::<7>();
+    let limits = AccelerationLimits::default_for(robot.base())
+        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
+    let free = TrackingProblem::new(robot, 0.01)
+        .unwrap()
+        .with_joint_velocity_limits(true)
+        .with_acceleration_limits(limits)
+        .unwrap();
+    let constrained = free
+        .clone()
+        .with_clearance(pillar_constraint(free.robot()))
+        .unwrap();
+    let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
+    let (error, kept) = pillar_run(&constrained, &constrained, &mut dls);
+    println!("settled error {error:.4} m, min clearance {kept:.4} m (margin {MARGIN})");
+    assert!(kept >= MARGIN - 1e-3, "came within {kept} m");
+}
+
+/// The braking states run from the state (τ = 0) to the stopping state (τ ≥ the braking
+/// time), each joint at its own deceleration.
+#[test]
+fn braking_states_run_from_the_state_to_the_stopping_state() {
+    let robot = iiwa14::<7>();
+    let problem = TrackingProblem::new(robot, 0.01)
+        .unwrap()
+        .with_acceleration_limits(AccelerationLimits::uniform(20.0, 20.0).unwrap())
+        .unwrap();
+    let from = problem.robot().home();
+    let mut state = from;
+    let u = [0.5, -0.3, 0.0, 0.8, -0.1, 0.2, 0.05];
+    for (q, v) in state.q.iter_mut().zip(u) {
+        *q += v * 0.01;
+    }
+    state.cart.x += 0.005;
+    assert_eq!(problem.braking_state(&from, &state, 0.0), state);
+    let t = problem.braking_time(&from, &state);
+    // The joints stop after |u|/a (0.04 s for joint 4); the cart's wheels at 0.5 m/s over
+    // r = 0.1 m, 5 rad/s, after 0.25 s.
+    assert!((t - 0.25).abs() < 1e-9, "braking time {t}");
+    let stop = problem.stopping_state(&from, &state);
+    let end = problem.braking_state(&from, &state, 2.0 * t);
+    for i in 0..problem.dim() {
+        assert!((end.get(i) - stop.get(i)).abs() < 1e-12, "entry {i}");
+    }
+    // Joint 4 at 0.8 rad/s after 0.02 s: 0.8·0.02 − 20·0.02²/2 = 0.012 rad on.
+    let mid = problem.braking_state(&from, &state, 0.02);
+    assert!((mid.q[3] - (state.q[3] + 0.012)).abs() < 1e-12);
+}

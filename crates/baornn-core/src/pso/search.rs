@@ -34,13 +34,17 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         }
     }
 
-    /// Sets the value of every particle of `..n` that breaks the clearance constraint to +∞.
-    fn reject_inadmissible<O>(&mut self, set: &FeasibleSet<'_, N, O>, n: usize) {
+    /// Sets the value of every particle of `..n` that breaks the clearance constraint to +∞:
+    /// of every particle in the initial swarm, and later only of those whose value would
+    /// improve their personal best (the others change nothing, and the test, which follows
+    /// the way to a stop under acceleration limits, is the costly part of an iteration).
+    fn reject_inadmissible<O>(&mut self, set: &FeasibleSet<'_, N, O>, n: usize, initial: bool) {
         if !set.has_clearance() {
             return;
         }
         for (p, v) in self.value[..n].iter_mut().enumerate() {
-            if *v < f64::INFINITY && !set.admissible(&self.x.state(p)) {
+            let matters = initial || *v < self.best_value[p];
+            if matters && *v < f64::INFINITY && !set.admissible(&self.x.state(p)) {
                 *v = f64::INFINITY;
             }
         }
@@ -156,7 +160,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         }
         self.best_commands[0] = start_command;
         self.evaluate::<BATCH, O>(&ctx, n);
-        self.reject_inadmissible(set, n);
+        self.reject_inadmissible(set, n, true);
         evaluations += n as u32;
         for p in 0..n {
             let g = self.value[p];
@@ -243,7 +247,7 @@ impl<const N: usize, const S: usize> Pso<N, S> {
             moves.dispatch();
             set.project_rows(&mut self.x.cart, &mut self.x.q, &mut self.commands[..n]);
             self.evaluate::<BATCH, O>(&ctx, n);
-            self.reject_inadmissible(set, n);
+            self.reject_inadmissible(set, n, false);
             evaluations += n as u32;
             for p in 0..n {
                 if self.value[p] < self.best_value[p] {
