@@ -176,10 +176,10 @@ def flips_and_excess(run, jerk=None):
 
 
 @pytest.mark.parametrize("solver,flips,limit", [
-    # Measured over 1801 settled ticks, seed 0: without the jerk limit BAORNN 1163 and DLS
+    # Measured over 1801 settled ticks, seed 0: without the jerk limit BAORNN 799 and DLS
     # 837 flips; with it 0 and 1, and 0 and 6 ticks beyond j·Ts (DLS braking towards a
     # position limit, where the hard limit wins).
-    ("baornn", 1163, (0, 0)),
+    ("baornn", 799, (0, 0)),
     ("dls", 837, (1, 6)),
 ])
 def test_a_jerk_limit_removes_the_acceleration_flips(robot, solver, flips, limit):
@@ -193,7 +193,7 @@ def test_a_jerk_limit_removes_the_acceleration_flips(robot, solver, flips, limit
     assert got_flips <= limit[0] and excess <= limit[1], (got_flips, excess)
     assert np.abs(run.joint_acceleration).max() <= A * (1 + 1e-6)
     assert run.params["joint_jerk"] == [JERK]
-    # Tracking holds (settled mean 6.5 mm for BAORNN, 23.9 mm for DLS; 10.6 and 29.8 without).
+    # Tracking holds (settled mean 4.8 mm for BAORNN, 23.9 mm for DLS; 4.7 and 29.8 without).
     assert run.position_error[run.t >= 2.0].mean() < 0.03
 
 

@@ -150,7 +150,11 @@ def test_tiago_closed_loop_with_measurement_noise(urdf_dir):
     with pytest.raises(ValueError, match="torso_lift_joint"):
         baornn.Controller(tiago).step(path(0.01), state=noisy)
 
-    c = baornn.Controller(tiago, iterations=8, seed=1, state_tolerance=1e-3)
+    # The kinematic controller (no acceleration limits): the subject is the admission of
+    # noisy measured states. At the default limits the settled max is 34.7 mm and the mean
+    # 6.6 mm (the 2 m/s² wheel limit; 18.0 and 3.8 mm at 4 m/s²).
+    c = baornn.Controller(tiago, iterations=8, seed=1, state_tolerance=1e-3,
+                          joint_acceleration=float("inf"), wheel_acceleration=float("inf"))
     last, g, past = home, np.empty(10_000), 0
     for k in range(10_000):
         measured = last + rng.normal(0.0, NOISE, size=last.shape)

@@ -68,6 +68,42 @@ def test_builtin_iiwa14_carries_the_drake_dynamics():
     assert m.body_mass[chassis] == 70.0
 
 
+def test_default_joint_accelerations_are_what_the_drives_can_give():
+    # The built-in iiwa14's default limits are IIWA14_MAX_ACCELERATION (rounded down to 0.1),
+    # capped at 40 rad/s²: derived here again from the Drake URDF's efforts and inertials.
+    derived = sim.acceleration_limits(baornn.iiwa14())
+    defaults = np.asarray(baornn.Controller(baornn.iiwa14(), solver="dls")
+                          .params["joint_acceleration"])
+    expected = np.minimum(40.0, derived)
+    assert (defaults <= expected + 1e-12).all() and (expected - defaults < 0.1).all(), (
+        defaults, derived)
+    # All joints at their limits at once, the worst signs, plus gravity: within 75 % of every
+    # effort limit on 200 other configurations (seed 1; measured 64.5 %, 116 % with 40 rad/s²
+    # on every joint).
+    model = sim.build(baornn.iiwa14())
+    data = mujoco.MjData(model.model)
+    full = np.zeros((model.model.nv, model.model.nv))
+    rng = np.random.default_rng(1)
+    robot = baornn.iiwa14()
+    worst = 0.0
+    for _ in range(200):
+        state = np.concatenate([robot.home()[:3], rng.uniform(robot.lower, robot.upper)])
+        model.set_state(data, state)
+        mujoco.mj_fullM(model.model, data, full)
+        inertia = np.abs(full[np.ix_(model.dof_adr, model.dof_adr)])
+        gravity = np.abs(data.qfrc_bias[model.dof_adr])
+        worst = max(worst, float(((inertia @ defaults + gravity) / model.effort).max()))
+    print(f"largest share of an effort limit at the default limits: {worst:.3f}")
+    assert worst < 0.75, worst
+
+
+def test_acceleration_limits_reject_bad_input():
+    with pytest.raises(ValueError, match="share"):
+        sim.acceleration_limits(baornn.iiwa14(), share=0)
+    with pytest.raises(ValueError, match="samples"):
+        sim.acceleration_limits(baornn.iiwa14(), samples=0)
+
+
 def test_obstacles_become_geoms():
     rot = np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1.0]])
     obstacles = [baornn.Sphere([1, 2, 3], 0.1), baornn.Capsule([0, 0, 0], [0, 0, 1], 0.05),
@@ -150,20 +186,19 @@ def _physics_failures(m):
     return out
 
 
-# Fails today (docs/notes/physics-baseline.md, BENCHMARKS.md "Physics"): at the defaults
-# (acceleration limits on, servos following the sampled motion), 5 s on the circle, DLS
-# settles at 0.018 mm but some joint is at its torque limit 5.9 % of the time (in the
-# approach from home), BAORNN at 12.2 mm with 36 %, PSO at 4.5 mm with 4.7 %: 40 rad/s² is
-# more than the iiwa14's proximal joints can give. Strict: a pass is reported, so that the
-# mark goes when it holds.
+# At the defaults (the iiwa14's joints at what their drives can give, 2 m/s² on the wheels,
+# servos following the sampled motion), 5 s on the circle: DLS settles at 0.019 mm with some
+# joint at its torque limit 0.94 % of the time, PSO at 3.3 mm with 0.46 %; BAORNN at 4.1 mm
+# but 3.7 % (18-54 % on the 20 s paths with 40 rad/s² on every joint). Strict: a pass is
+# reported, so that the mark goes when it holds.
 _NOT_YET = pytest.mark.xfail(
-    strict=True, reason="issue 21 items 3-5: the solvers' defaults are not executable yet")
+    strict=True, reason="issue 21: BAORNN's torques reach their limits 3.7 % of the time")
 
 
 @pytest.mark.parametrize("solver", [
-    pytest.param("dls", marks=_NOT_YET),
+    "dls",
     pytest.param("baornn", marks=_NOT_YET),
-    pytest.param("pso", marks=_NOT_YET),
+    "pso",
 ])
 def test_closed_loop_meets_the_must_show(circle_runs, solver):
     m = circle_runs[solver].metrics(SETTLE)
@@ -177,12 +212,11 @@ def test_closed_loop_meets_the_must_show(circle_runs, solver):
 
 
 # `run` gives the controller the obstacles and the chassis (two capsules). At the defaults
-# (acceleration limits on, the servos following the sampled motion) BAORNN keeps off the
-# pillar (0 steps, clearance >= 9.8 mm at the measured states); DLS touches it with link 7 for
-# 71 physics steps (the measured state 2.1 mm inside): the admission rule is viable for the
-# commanded states, and the measured arm leaves them by more than the braking slack.
+# neither DLS nor BAORNN touches the pillar or the floor. DLS used to, with 40 rad/s² on the
+# joints and 4 m/s² on the wheels: the cart's wheels skidded when it braked and it ran past
+# the stopping point the clearance rule had planned (link 7, 71 physics steps).
 @pytest.mark.parametrize("scenario,solver", [
-    pytest.param("pillar", "dls", marks=_NOT_YET),
+    ("pillar", "dls"),
     ("pillar", "baornn"),
     ("floor", "dls"),
     ("floor", "baornn"),

@@ -92,8 +92,9 @@ def test_frames_and_tool_offset():
 
 # DLS at one iteration a tick stalls 0.07-0.2 m off on TIAGo (its whole step is scaled to
 # the wheel limit from wheels at rest each tick); four iterations track. Without the default
-# acceleration limits: with them DLS settles at 8.9, 3.5 and 5.7 mm (the joints wind onto
-# their limits, which they leave only as fast as the limits let them turn round).
+# acceleration limits: with them (40 rad/s² on TIAGo's joints, 2 m/s² on its wheels) DLS
+# settles at 18.5, 6.0 and 7.3 mm (8.9, 3.5 and 5.7 mm at 4 m/s²: the joints wind onto their
+# limits, which they leave only as fast as the limits let them turn round).
 @pytest.mark.parametrize("solver,iterations,bound", [("dls", 4, 1e-3), ("baornn", 8, 2e-3)])
 @pytest.mark.parametrize("path", ["circle", "rectangle", "rhodonea"])
 def test_tiago_tracks_the_paper_paths(solver, iterations, bound, path):

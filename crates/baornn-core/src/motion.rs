@@ -5,7 +5,9 @@
 //! α_max·Ts from the velocity it is given ([`Motion`]: the last command, or the measured
 //! velocity). The limits live in P_Ω ([`FeasibleSet`](crate::FeasibleSet)), so every solver
 //! keeps them. `TrackingProblem::new` has none (the paper preset is unchanged, bit for bit);
-//! [`AccelerationLimits::default_for`] gives the defaults of the Python settings.
+//! [`AccelerationLimits::default_for`] gives the defaults of the Python settings (for the
+//! built-in iiwa14 [`capped`](AccelerationLimits::capped) at what its drives can give,
+//! [`IIWA14_MAX_ACCELERATION`](mm_kinematics::IIWA14_MAX_ACCELERATION)).
 //!
 //! Joint box of a tick, velocity u = (θ − θ_k)/Ts of each joint:
 //!
@@ -113,18 +115,23 @@ pub struct AccelerationLimits<const N: usize> {
 }
 
 impl<const N: usize> AccelerationLimits<N> {
-    /// The joint limit of the default settings, rad/s² (or m/s² for a prismatic joint). The
-    /// URDF format has no acceleration field, so this is a stated value: it lets a joint
-    /// reverse from its velocity limit (1.3-2.4 rad/s on the iiwa14) in a few ticks of 10 ms,
-    /// where no limit let the DLS reverse wheels and joints in one.
+    /// The joint limit of the default settings, rad/s² (or m/s² for a prismatic joint), for
+    /// a joint whose drive's capability is not known, and the cap of one that is
+    /// ([`capped`](Self::capped)). The URDF format has no acceleration field, so this is a
+    /// stated value: it lets a joint reverse from its velocity limit (1.3-2.4 rad/s on the
+    /// iiwa14) in a few ticks of 10 ms, where no limit let the DLS reverse wheels and joints
+    /// in one.
     pub const DEFAULT_JOINT: f64 = 40.0;
     /// The wheel limit of the default settings for wheel speeds (a cart's wheels, mecanum
-    /// wheels), rad/s²: 4 m/s² at the rim of the built-in cart's 0.1 m wheels.
-    pub const DEFAULT_WHEEL: f64 = 40.0;
+    /// wheels), rad/s²: 2 m/s² (0.2 g) at the rim of the built-in cart's 0.1 m wheels, what
+    /// tyres on a floor pass on with margin when the driven wheels carry part of the
+    /// weight. At 4 m/s² the simulated cart's wheels skidded (0.4 m/s) when it braked, and
+    /// it ran past the stopping point the clearance rule had planned.
+    pub const DEFAULT_WHEEL: f64 = 20.0;
     /// The default for a base commanded in body velocity (an omnidirectional base without
-    /// wheels, m/s² and rad/s²; a rail's carriage, m/s²): the same 4 m/s² as the cart's rim
+    /// wheels, m/s² and rad/s²; a rail's carriage, m/s²): the same 2 m/s² as the cart's rim
     /// (40 m/s² there drove the simulated omnidirectional base in a ±1 m/s limit cycle).
-    pub const DEFAULT_BODY: f64 = 4.0;
+    pub const DEFAULT_BODY: f64 = 2.0;
 
     /// The limits of the default settings for a robot on `base`: [`DEFAULT_JOINT`](Self::DEFAULT_JOINT)
     /// on every joint and [`DEFAULT_WHEEL`](Self::DEFAULT_WHEEL) or
@@ -139,6 +146,20 @@ impl<const N: usize> AccelerationLimits<N> {
             joint: [Self::DEFAULT_JOINT; N],
             wheel,
         }
+    }
+
+    /// The same limits with each joint's lowered to what its drive can give, `capability[j]`
+    /// (rad/s² or m/s²; a missing or non-finite entry leaves the joint as it is), e.g.
+    /// [`IIWA14_MAX_ACCELERATION`](mm_kinematics::IIWA14_MAX_ACCELERATION):
+    /// `AccelerationLimits::default_for(base).capped(&IIWA14_MAX_ACCELERATION)` are the
+    /// built-in iiwa14's default limits.
+    pub fn capped(mut self, capability: &[f64]) -> Self {
+        for (a, c) in self.joint.iter_mut().zip(capability) {
+            if c.is_finite() && *c > 0.0 && *c < *a {
+                *a = *c;
+            }
+        }
+        self
     }
 
     /// Checked limits: every entry positive (`f64::INFINITY` for none); a negative, zero or

@@ -606,14 +606,16 @@ fn dls_leaves_rest_next_to_a_singularity_under_acceleration_limits() {
 }
 
 /// BAORNN under the default limits (as the Python settings build them: joint velocity
-/// limits on, `AccelerationLimits::default_for`) on the paper rectangle. The tick's start S
+/// limits on, `AccelerationLimits::default_for` capped at the iiwa14's drives) on the paper
+/// rectangle. The tick's start S
 /// brakes; the search starts from the better of S and the coasting state
-/// ([`FeasibleSet::coast`]). Measured: settled mean 14.2 mm from the coast, 27.3 mm from S
+/// ([`FeasibleSet::coast`]). Measured: settled mean 10.2 mm from the coast, 16.0 mm from S
 /// alone (seed 0).
 #[test]
 fn baornn_searches_from_the_coasting_state_under_acceleration_limits() {
     let robot = iiwa14::<7>();
-    let limits = AccelerationLimits::default_for(robot.base());
+    let limits = AccelerationLimits::default_for(robot.base())
+        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
     let problem = TrackingProblem::new(robot, 0.01)
         .unwrap()
         .with_joint_velocity_limits(true)
@@ -631,7 +633,7 @@ fn baornn_searches_from_the_coasting_state_under_acceleration_limits() {
     .unwrap();
     let settled = summary.metrics.settled.mean_position_error;
     println!("settled mean {:.3} mm", settled * 1e3);
-    assert!(settled <= 20e-3, "settled mean {settled} m");
+    assert!(settled <= 13e-3, "settled mean {settled} m");
 }
 
 /// The coasting state is Θ_k moved on at the starting velocity when that is inside the tick's

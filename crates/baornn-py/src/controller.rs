@@ -68,8 +68,10 @@ type State = RobotState<CAPACITY>;
 /// `wheel_acceleration` (rad/s², each wheel of a cart or of a mecanum base; the body
 /// velocity entries of an omnidirectional base without wheels) bound the change of each
 /// command per tick around the velocity the tick starts from: the last command, or
-/// `step(..., velocity=measured)`. Default 40 rad/s² on every joint and on wheel speeds, 4 on
-/// a body velocity; `inf` for none; none with `preset="paper"`. `initial_velocity` (base command then joint velocities,
+/// `step(..., velocity=measured)`. Defaults: the built-in iiwa14's joints at what their drives
+/// can give (`mm_kinematics::IIWA14_MAX_ACCELERATION`, capped at 40), 40 rad/s² on other
+/// robots' joints, 20 on wheel speeds, 2 on a body velocity; `inf` for none; none with
+/// `preset="paper"`. `initial_velocity` (base command then joint velocities,
 /// or the joint velocities alone) is the velocity of the first tick; default at rest.
 /// `joint_jerk` (rad/s³, one value or one per joint; needs `joint_acceleration`) bounds the
 /// change of each joint's acceleration per tick to `joint_jerk`·ts around the last tick's
@@ -234,7 +236,7 @@ impl PyController {
         let r = robot.get();
         let config = SolverConfig::from_solver_args(solver, ts, seed, iterations, preset, params)?
             .with_state_tolerance(state_tolerance)?
-            .with_default_limits(&r.inner);
+            .with_default_limits(r);
         let problem = config.problem(r)?;
         let initial = initial_state(r, &problem, state)?;
         let velocity = config.initial_velocity(&r.inner)?;

@@ -57,6 +57,12 @@ pub struct PyMobileManipulator {
 }
 
 impl PyMobileManipulator {
+    /// Whether this is the built-in iiwa14 (`iiwa14(...)`, any base or tool), whose joints'
+    /// drives are known ([`mm_kinematics::IIWA14_MAX_ACCELERATION`]).
+    pub(crate) fn is_builtin_iiwa14(&self) -> bool {
+        matches!(self.source, RobotSource::Iiwa14 { .. })
+    }
+
     /// Checks a state argument (m + 3 finite values).
     pub(crate) fn read_state(
         &self,

@@ -9,7 +9,9 @@ use baornn_core::{
     Baornn, BaornnParams, CoreError, Dls, DlsParams, IterationScaling, OrientationMode, Pso,
     PsoParams, StepRule, TaskObjective, TrackingProblem, TrackingSolver,
 };
-use mm_kinematics::{Base, BaseCommand, BodyVelocity, MobileManipulator, WheelSpeeds};
+use mm_kinematics::{
+    Base, BaseCommand, BodyVelocity, MobileManipulator, WheelSpeeds, IIWA14_MAX_ACCELERATION,
+};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -711,11 +713,17 @@ impl SolverConfig {
     }
 
     /// Fills the acceleration limits not given with the defaults for `robot`
-    /// ([`AccelerationLimits::default_for`]): executable commands unless asked otherwise.
+    /// ([`AccelerationLimits::default_for`], the built-in iiwa14's joints
+    /// [`capped`](AccelerationLimits::capped) at what their drives can give,
+    /// [`IIWA14_MAX_ACCELERATION`]): executable commands unless asked otherwise.
     /// `preset="paper"` keeps the paper's constraint set, which has none.
-    pub(crate) fn with_default_limits(mut self, robot: &MobileManipulator<CAPACITY>) -> Self {
+    pub(crate) fn with_default_limits(mut self, py_robot: &PyMobileManipulator) -> Self {
         if self.preset.is_none() {
-            let defaults = AccelerationLimits::<CAPACITY>::default_for(robot.base());
+            let robot = &py_robot.inner;
+            let mut defaults = AccelerationLimits::<CAPACITY>::default_for(robot.base());
+            if py_robot.is_builtin_iiwa14() {
+                defaults = defaults.capped(&IIWA14_MAX_ACCELERATION);
+            }
             self.joint_acceleration
                 .get_or_insert_with(|| defaults.joint[..robot.dof()].to_vec());
             self.wheel_acceleration.get_or_insert(defaults.wheel);

@@ -121,7 +121,7 @@ impl TrackJob {
             args.params,
         )?
         .with_state_tolerance(args.state_tolerance)?
-        .with_default_limits(&robot.get().inner);
+        .with_default_limits(robot.get());
         let r = robot.get();
         let problem = config.problem(r)?;
         let initial = initial_state(r, &problem, args.state)?;

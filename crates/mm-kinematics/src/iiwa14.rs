@@ -25,6 +25,17 @@ pub const IIWA14_JOINT_NAMES: [&str; IIWA14_DOF] = [
     "iiwa_joint_7",
 ];
 
+/// What each joint's drive can give, rad/s²: half the acceleration its drive (the Drake
+/// URDF's effort limit, after the largest gravity torque) gives when every joint it is coupled
+/// to accelerates at the same rate, in the worst of 2000 random configurations, rounded down
+/// to 0.1. The other half is left for a servo's corrections and the base's acceleration.
+/// Derived from the URDF's inertials and rotor inertias by
+/// `python -c "import baornn, baornn.sim; print(baornn.sim.acceleration_limits(baornn.iiwa14()))"`
+/// (checked by `python/tests/test_sim.py`); the default acceleration limits of the Python
+/// settings are these, capped at 40 rad/s².
+pub const IIWA14_MAX_ACCELERATION: [f64; IIWA14_DOF] =
+    [22.0, 15.9, 25.4, 20.9, 214.7, 78.5, 4344.3];
+
 // The Drake file's own decimals (not FRAC_PI_2/PI): the built-in chain must equal the parsed one.
 #[allow(clippy::approx_constant)]
 const HALF_PI: f64 = 1.570796326794897;

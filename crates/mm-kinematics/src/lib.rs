@@ -64,7 +64,7 @@ pub use cart::{BodyRates, CartMount, CartPose, CartVelocity, DiffDriveCart, Whee
 pub use chain::{ChainBuilder, SerialChain};
 pub use collision::{GeometryError, Obstacle};
 pub use error::{Field, ModelError, NamedModelError};
-pub use iiwa14::{iiwa14, iiwa14_chain, IIWA14_DOF, IIWA14_JOINT_NAMES};
+pub use iiwa14::{iiwa14, iiwa14_chain, IIWA14_DOF, IIWA14_JOINT_NAMES, IIWA14_MAX_ACCELERATION};
 pub use joint::{Joint, JointKind};
 pub use math::RigidTransform;
 pub use robot::{wrap_heading, MobileManipulator, PoseJacobian, RobotState, STATE_TOLERANCE};

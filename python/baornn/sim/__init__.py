@@ -18,10 +18,11 @@ except ImportError as e:  # pragma: no cover - exercised by a subprocess test
     raise ImportError(f"baornn.sim needs MuJoCo: {pip_hint('sim')}") from e
 
 from .base import Chassis
+from .capability import acceleration_limits
 from .model import ARM_MODES, Servo, SimModel, build
 from .plant import Plant, TickPhysics
 from .result import SimRun
 from .runner import run
 
-__all__ = ["ARM_MODES", "Chassis", "Plant", "Servo", "SimModel", "SimRun", "TickPhysics",
+__all__ = ["ARM_MODES", "Chassis", "acceleration_limits", "Plant", "Servo", "SimModel", "SimRun", "TickPhysics",
            "build", "run"]
