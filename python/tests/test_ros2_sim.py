@@ -37,7 +37,9 @@ def test_node_and_simulated_robot_reach_a_target_then_sigint_stops(wire_setup):
     node = procs.node()
     listener.wait_for(lambda: listener.status_with("waiting for a target"), STARTUP, "ready")
     _, state0 = listener.wait_for(lambda: measured_state(listener, robot), STARTUP, "a state")
-    target = robot.forward(state0) + np.array([0.3, 0.05, -0.05])
+    # 0.8 m ahead, so that the base drives: at 0.3 m the arm did most of it and the base moved
+    # 1-2 mm, under the 2 mm the check below asks for.
+    target = robot.forward(state0) + np.array([0.8, 0.05, -0.05])
     targets.write(target_pose(target))
 
     def error():
@@ -46,7 +48,7 @@ def test_node_and_simulated_robot_reach_a_target_then_sigint_stops(wire_setup):
 
     listener.wait_for(lambda: (e := error()) is not None and e < 0.005, 60.0, "the tip at 5 mm")
     _, state = measured_state(listener, robot)
-    # Both took part (the iiwa's arm does most of this one; TIAGo's test has the base drive).
+    # Both took part.
     assert np.hypot(*(state[:2] - state0[:2])) > 0.002 and np.abs(state[3:] - state0[3:]).max() > 0.01
 
     # Ctrl-C while moving toward a far target: zero commands, then a clean exit.
@@ -75,7 +77,8 @@ def test_node_drives_the_mujoco_simulation_to_a_target(wire_setup):
     listener.wait_for(lambda: listener.status_with("waiting for a target"), STARTUP, "ready")
     _, state0 = listener.wait_for(lambda: measured_state(listener, robot), STARTUP, "a state")
     direction = np.array([1.0, -0.6, -0.3])
-    target = robot.forward(state0) + 0.3 * direction / np.linalg.norm(direction)
+    # 0.8 m away, so that the base drives (see above).
+    target = robot.forward(state0) + 0.8 * direction / np.linalg.norm(direction)
     targets.write(target_pose(target))
 
     def close():
