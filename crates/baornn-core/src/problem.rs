@@ -393,23 +393,12 @@ impl<const N: usize, O> TrackingProblem<N, O> {
                 stop.q[j] = (state.q[j] + u * u.abs() / (2.0 * a)).clamp(joint.lower, joint.upper);
             }
         }
-        let base = self.robot.base();
-        if base.moves() && limits.wheel < f64::INFINITY {
-            let command = base.command_between(from.cart, state.cart, self.ts);
-            let (values, n) = command.values();
-            let peak = match (base, command) {
-                (Base::Omni(o), BaseCommand::Body(v)) => match o.mecanum {
-                    Some(w) => w.wheel_speeds(v).iter().fold(0.0f64, |a, s| a.max(s.abs())),
-                    None => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
-                },
-                // A carriage at v stops v·|v|/(2a) further along the rail: its one speed
-                // held for half the time it takes to stop.
-                (Base::Rail(_), BaseCommand::Rail(v)) => v.abs(),
-                _ => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
-            };
-            let half = 0.5 * peak / limits.wheel;
+        // The base holds its command for half its stopping time (an exact halving, so this
+        // is the same number as 0.5·peak/α).
+        if let (_, Some((values, stop_time))) = self.braking(from, state) {
+            let half = 0.5 * stop_time;
             if half > 0.0 {
-                stop.cart = base.integrate(state.cart, values, half).0;
+                stop.cart = self.robot.base().integrate(state.cart, values, half).0;
             }
         }
         stop
@@ -492,6 +481,8 @@ impl<const N: usize, O> TrackingProblem<N, O> {
                 Some(w) => w.wheel_speeds(v).iter().fold(0.0f64, |a, s| a.max(s.abs())),
                 None => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
             },
+            // A carriage at v stops v·|v|/(2a) further along the rail: its one speed held for
+            // half the time it takes to stop.
             (Base::Rail(_), BaseCommand::Rail(v)) => v.abs(),
             _ => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
         };
