@@ -56,6 +56,7 @@ fn objective(c: &mut Criterion<BenchClock>) {
             let target = Target {
                 position: r.reference,
                 rotation: r.reference_rotation,
+                velocity: nalgebra::Vector3::zeros(),
             };
             samples.push((r.state, target));
         },

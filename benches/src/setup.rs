@@ -288,6 +288,7 @@ impl<O: Objective<7>, S: TrackingSolver<7, O>> SteadyTracker<S, O> {
                 Target {
                     position: trajectory.position(t),
                     rotation: trajectory.rotation(t),
+                    velocity: nalgebra::Vector3::zeros(),
                 }
             })
             .collect();

@@ -514,13 +514,16 @@ class Controller:
         obstacles: Sequence[_Obstacle] | None = None,
         velocity: _ArrayLike | None = None,
         acceleration: _ArrayLike | None = None,
+        target_velocity: _ArrayLike | None = None,
     ) -> StepResult:
         """One tick; state= is the measured state (admitted: joints within state_tolerance
         of a limit clamped onto it, the heading wrapped to (-pi, pi]; the random stream continues);
         obstacles= replaces the obstacles from this tick on; velocity= the measured velocity
         (base command then joints, or joints alone) the acceleration limits refer to
         (default: the last command); acceleration= the joint accelerations (m,) a jerk
-        limit (joint_jerk=) refers to (default: the last tick's, velocity= given or not)."""
+        limit (joint_jerk=) refers to (default: the last tick's, velocity= given or not);
+        target_velocity= (3,) how fast the target moves (default: estimated from the last
+        target), which PSO uses under acceleration limits."""
     def set_obstacles(self, obstacles: Sequence[_Obstacle], clearance: float | None = None) -> None:
         """Replaces the obstacles (at most 16) for the ticks to come; clearance= a new margin."""
     @property

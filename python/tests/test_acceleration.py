@@ -246,3 +246,23 @@ def test_bad_jerk_limits_are_value_errors(robot, kw, message):
         baornn.track(robot, path, duration=0.1, **kw)
     with pytest.raises(ValueError, match=f"joint_jerk: .*{message}"):
         baornn.Controller(robot, **kw)
+
+
+def test_pso_follows_the_target_velocity(robot):
+    # track gives each target its velocity over the tick; a Controller loop that passes the
+    # same target_velocity= reproduces it, and one that passes zero (a target at rest, the
+    # stopping rule) does not. Under the defaults PSO tracks the circle at 0.76 mm with it
+    # and 10.3 mm without (crates/baornn-core/tests/acceleration.rs).
+    path = baornn.paper_trajectories()["circle"]
+    run = baornn.track(robot, path, 0.5, solver="pso", seed=0)
+    given = baornn.Controller(robot, solver="pso", seed=0)
+    still = baornn.Controller(robot, solver="pso", seed=0)
+    differs = False
+    for k, t in enumerate(run.t):
+        res = given.step(path(t), target_velocity=(path(t) - path(t - TS)) / TS)
+        np.testing.assert_array_equal(res.state, run.states[k])
+        differs |= not np.array_equal(still.step(path(t), target_velocity=np.zeros(3)).state,
+                                      run.states[k])
+    assert differs
+    with pytest.raises(ValueError, match="target_velocity"):
+        given.step(path(0.6), target_velocity=[float("nan"), 0.0, 0.0])

@@ -188,7 +188,7 @@ def _physics_failures(m):
 
 # At the defaults (the iiwa14's joints at what their drives can give, 2 m/s² on the wheels,
 # servos following the sampled motion), 5 s on the circle: DLS settles at 0.019 mm with some
-# joint at its torque limit 0.94 % of the time, PSO at 3.3 mm with 0.46 %; BAORNN at 4.1 mm
+# joint at its torque limit 0.94 % of the time, PSO at 1.2 mm with 0.46 %; BAORNN at 4.1 mm
 # but 3.7 % (18-54 % on the 20 s paths with 40 rad/s² on every joint). Strict: a pass is
 # reported, so that the mark goes when it holds.
 _NOT_YET = pytest.mark.xfail(

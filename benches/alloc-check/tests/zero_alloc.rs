@@ -39,6 +39,7 @@ fn allocations_over_ticks<O: Objective<7>, S: TrackingSolver<7, O>>(
         let target = Target {
             position: circle.position(t),
             rotation: circle.rotation(t),
+            velocity: nalgebra::Vector3::zeros(),
         };
         let out = solver
             .tick_from(problem, &state, &velocity, &target)

@@ -42,6 +42,10 @@ pub struct Target {
     /// R_target, world; `None` leaves the orientation free. For the axis task the target
     /// direction is `rotation * tool_axis`.
     pub rotation: Option<Rotation3<f64>>,
+    /// ẋ_r, world, m/s: how fast the target moves (zero for a target at rest or when not
+    /// known). Only PSO uses it, under acceleration limits
+    /// ([`TrackingProblem::following_velocity`](crate::TrackingProblem::following_velocity)).
+    pub velocity: Vector3<f64>,
 }
 
 impl From<Vector3<f64>> for Target {
@@ -49,6 +53,7 @@ impl From<Vector3<f64>> for Target {
         Self {
             position,
             rotation: None,
+            velocity: Vector3::zeros(),
         }
     }
 }
@@ -70,7 +75,11 @@ impl Target {
     /// A checked target (finite position; a rotation orthonormal within 1e-6, det +1).
     pub fn new(position: Vector3<f64>, rotation: Option<Matrix3<f64>>) -> Result<Self, CoreError> {
         let rotation = rotation.as_ref().map(checked_rotation).transpose()?;
-        let t = Self { position, rotation };
+        let t = Self {
+            position,
+            rotation,
+            velocity: Vector3::zeros(),
+        };
         t.check()?;
         Ok(t)
     }
@@ -80,8 +89,17 @@ impl Target {
         position.into()
     }
 
+    /// The same target moving at `velocity` (world, m/s; see [`Target::velocity`]).
+    pub fn with_velocity(mut self, velocity: Vector3<f64>) -> Self {
+        self.velocity = velocity;
+        self
+    }
+
     /// Checks the fields (they are public, so a target may have been built unchecked).
     pub fn check(&self) -> Result<(), CoreError> {
+        if !self.velocity.iter().all(|v| v.is_finite()) {
+            return Err(CoreError::NonFiniteTarget);
+        }
         if !self.position.iter().all(|v| v.is_finite()) {
             return Err(CoreError::NonFiniteTarget);
         }

@@ -19,12 +19,16 @@
 use mm_kinematics::collision::clearance;
 pub use mm_kinematics::STATE_TOLERANCE;
 use mm_kinematics::{Base, BaseCommand, MobileManipulator, RobotState, StateRows};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 pub use crate::clearance::{ClearanceConstraint, CLEARANCE_OBSTACLES, CLEARANCE_SHAPES};
 use crate::error::CoreError;
 use crate::motion::{AccelerationLimits, JerkLimits, Motion};
 use crate::objective::{Objective, Target, TipPosition};
+
+/// The damping λ² (m²/s²·s²) of [`TrackingProblem::following_velocity`]'s solve: enough to keep
+/// it finite at a singularity, too little to matter elsewhere.
+const FOLLOWING_DAMPING: f64 = 1e-6;
 
 /// One robot, one tick period, one constraint set and one objective `O`: everything a solver
 /// needs.
@@ -488,6 +492,118 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         };
         let stop_time = peak / limits.wheel;
         (longest.max(stop_time), Some((values, stop_time)))
+    }
+
+    /// The velocity (joints, then the base command's values as
+    /// [`BaseCommand::values`] orders them) with which a robot at `from` follows a target
+    /// moving at `target_velocity` (world, m/s): the minimal-norm solution of J·u = ẋ_r at
+    /// `from` (lightly damped; the joints clamped to their velocity limits when those are
+    /// on). `None` without acceleration limits or for a target at rest.
+    pub fn following_velocity(
+        &self,
+        from: &RobotState<N>,
+        target_velocity: &Vector3<f64>,
+    ) -> Option<([f64; N], [f64; 3])> {
+        if self.acceleration.is_none() || *target_velocity == Vector3::zeros() {
+            return None;
+        }
+        let robot = &self.robot;
+        let dof = robot.dof();
+        let mut joints = [Vector3::zeros(); N];
+        let mut base = [Vector3::zeros(); 3];
+        let (_, b) = robot.jacobian(from, &mut joints, &mut base);
+        let mut jjt = Matrix3::<f64>::identity() * FOLLOWING_DAMPING;
+        for c in joints.iter().take(dof).chain(base.iter().take(b)) {
+            jjt += c * c.transpose();
+        }
+        let lambda = jjt.try_inverse()? * target_velocity;
+        let mut u = [0.0; N];
+        for ((u, column), joint) in u
+            .iter_mut()
+            .zip(&joints)
+            .zip(robot.arm().joints())
+            .take(dof)
+        {
+            *u = column.dot(&lambda);
+            if self.joint_velocity_limits {
+                *u = u.clamp(-joint.max_velocity, joint.max_velocity);
+            }
+        }
+        let mut values = [0.0; 3];
+        for (v, column) in values.iter_mut().zip(&base).take(b) {
+            *v = column.dot(&lambda);
+        }
+        (u.iter().chain(&values).all(|v| v.is_finite())).then_some((u, values))
+    }
+
+    /// Where the robot comes to move with `following` (from
+    /// [`following_velocity`](Self::following_velocity)) again if, after moving from `from`
+    /// to `state`, every joint and the base bring their velocity back to it as hard as the
+    /// acceleration limits allow: [`stopping_state`](Self::stopping_state) with the velocity
+    /// taken relative to `following`, seen from a frame that moves with it. For a target at
+    /// rest it is the stopping state.
+    pub fn following_state(
+        &self,
+        from: &RobotState<N>,
+        state: &RobotState<N>,
+        following: &([f64; N], [f64; 3]),
+    ) -> RobotState<N> {
+        let Some(limits) = &self.acceleration else {
+            return *state;
+        };
+        let (joints, reference) = following;
+        let mut out = *state;
+        let dof = self.robot.dof();
+        for (j, joint) in self.robot.arm().joints().iter().enumerate().take(dof) {
+            let a = limits.joint[j];
+            if a < f64::INFINITY {
+                let u = (state.q[j] - from.q[j]) / self.ts - joints[j];
+                out.q[j] = (state.q[j] + u * u.abs() / (2.0 * a)).clamp(joint.lower, joint.upper);
+            }
+        }
+        let base = self.robot.base();
+        if base.moves() && limits.wheel < f64::INFINITY {
+            let command = base.command_between(from.cart, state.cart, self.ts);
+            let (values, n) = command.values();
+            let peak = values[..n]
+                .iter()
+                .zip(reference)
+                .fold(0.0f64, |a, (v, r)| a.max((v - r).abs()));
+            let half = 0.5 * peak / limits.wheel;
+            if half > 0.0 {
+                let moved = base.integrate(state.cart, values, half).0;
+                let followed = base.integrate(state.cart, *reference, half).0;
+                out.cart.x += moved.x - followed.x;
+                out.cart.y += moved.y - followed.y;
+                out.cart.psi += moved.psi - followed.psi;
+            }
+        }
+        out
+    }
+
+    /// The objective at the [`following_state`](Self::following_state)s of states given entry
+    /// by entry, `values[i]` for state i: what PSO searches with under acceleration limits
+    /// when the target moves (a search valued at the stopping states lags a moving target by
+    /// its braking distance).
+    pub fn following_value_rows(
+        &self,
+        target: &Target,
+        from: &RobotState<N>,
+        states: StateRows<'_, N>,
+        values: &mut [f64],
+        following: &([f64; N], [f64; 3]),
+    ) where
+        O: Objective<N>,
+    {
+        const BLOCK: usize = 8;
+        let n = states.len().min(values.len());
+        let mut ahead = [RobotState::<N>::default(); BLOCK];
+        for (start, out) in (0..n).step_by(BLOCK).zip(values[..n].chunks_mut(BLOCK)) {
+            for (i, s) in ahead[..out.len()].iter_mut().enumerate() {
+                *s = self.following_state(from, &states.state(start + i), following);
+            }
+            self.value_batch(target, from, &ahead[..out.len()], out);
+        }
     }
 
     /// The value the solvers search with: the objective at `state`, or with acceleration

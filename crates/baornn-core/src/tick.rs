@@ -95,6 +95,8 @@ pub struct TickContext<'a, const N: usize, O> {
     current: &'a RobotState<N>,
     velocity: Motion<N>,
     target: &'a Target,
+    /// How a robot follows the target's motion ([`TrackingProblem::following_velocity`]).
+    following: Option<([f64; N], [f64; 3])>,
     set: FeasibleSet<'a, N, O>,
     deadline: Deadline,
     max_evaluations: u32,
@@ -115,11 +117,13 @@ impl<'a, const N: usize, O: Objective<N>> TickContext<'a, N, O> {
         check_tick_inputs(problem, current, velocity, target)?;
         let deadline = Deadline::start(clock, budget.max_duration);
         let set = FeasibleSet::with_velocity(problem, current, velocity);
+        let following = problem.following_velocity(current, &target.velocity);
         Ok(Self {
             problem,
             current,
             velocity: *velocity,
             target,
+            following,
             set,
             deadline,
             max_evaluations: budget.max_evaluations.unwrap_or(u32::MAX),
@@ -183,6 +187,33 @@ impl<'a, const N: usize, O: Objective<N>> TickContext<'a, N, O> {
     pub fn search_value_rows(&self, states: StateRows<'_, N>, values: &mut [f64]) {
         self.problem
             .search_value_rows(self.target, self.current, states, values)
+    }
+
+    /// [`search_value`](Self::search_value), except that under acceleration limits a moving
+    /// target's candidates are valued where they would come back to following it
+    /// ([`TrackingProblem::following_state`]) instead of where they would stop: PSO's
+    /// value.
+    #[inline]
+    pub fn following_value(&self, state: &RobotState<N>) -> f64 {
+        match &self.following {
+            Some(f) => {
+                let ahead = self.problem.following_state(self.current, state, f);
+                self.problem.value(self.target, self.current, &ahead)
+            }
+            None => self.search_value(state),
+        }
+    }
+
+    /// [`following_value`](Self::following_value) of states given entry by entry.
+    #[inline]
+    pub fn following_value_rows(&self, states: StateRows<'_, N>, values: &mut [f64]) {
+        match &self.following {
+            Some(f) => {
+                self.problem
+                    .following_value_rows(self.target, self.current, states, values, f)
+            }
+            None => self.search_value_rows(states, values),
+        }
     }
 
     /// Whether the budget stops the search before a step costing `cost` evaluations, with

@@ -151,9 +151,12 @@ where
     for k in 0..ticks {
         let t = (k + 1) as f64 * ts;
         let reference = trajectory.position(t);
+        // The target's velocity over the tick, as a controller fed only the targets would
+        // estimate it.
         let goal = Target {
             position: reference,
             rotation: trajectory.rotation(t),
+            velocity: (reference - trajectory.position(t - ts)) / ts,
         };
         let out = solver.tick_from(problem, &state, &velocity, &goal)?;
         let from = state;

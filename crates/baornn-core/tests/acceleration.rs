@@ -679,3 +679,83 @@ fn the_coasting_state_moves_on_at_the_starting_velocity() {
     // S brakes from the same motion, so it is not the coasting state.
     assert_ne!(set.start().0, coast);
 }
+
+/// PSO under the default limits on the paper circle (`track` gives each target its velocity,
+/// as the Python controller estimates it from the last target). Its candidates are valued
+/// where they would come back to following the target (`TrackingProblem::following_state`):
+/// settled mean 0.76 mm (seed 0). Valued where they would stop, a search lags a moving
+/// target by its braking distance: 10.3 mm.
+#[test]
+fn pso_follows_a_moving_target_under_acceleration_limits() {
+    let robot = iiwa14::<7>();
+    let limits = AccelerationLimits::default_for(robot.base())
+        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
+    let problem = TrackingProblem::new(robot, 0.01)
+        .unwrap()
+        .with_joint_velocity_limits(true)
+        .with_acceleration_limits(limits)
+        .unwrap();
+    let mut pso = Pso::<7, 128>::new(PsoParams::default(), 0).unwrap();
+    let summary = track(
+        &problem,
+        &mut pso,
+        &Circle::paper(),
+        &problem.robot().home(),
+        &TrackingOptions::default(),
+        |_| {},
+    )
+    .unwrap();
+    let settled = summary.metrics.settled.mean_position_error;
+    println!("settled mean {:.3} mm", settled * 1e3);
+    assert!(settled <= 3e-3, "settled mean {settled} m");
+}
+
+/// The following state: the stopping state for a target at rest, the state itself for a
+/// robot already moving at the following velocity, and in between the stopping state of the
+/// velocity relative to it.
+#[test]
+fn the_following_state_is_the_stopping_state_relative_to_the_target() {
+    let problem = TrackingProblem::new(iiwa14::<7>(), 0.01)
+        .unwrap()
+        .with_acceleration_limits(AccelerationLimits::uniform(20.0, 20.0).unwrap())
+        .unwrap();
+    // Away from the upright home pose, where the arm is singular.
+    let mut from = problem.robot().home();
+    from.q[..7].copy_from_slice(&[0.3, 0.5, 0.2, -1.2, 0.1, 0.8, 0.0]);
+    assert!(problem
+        .following_velocity(&from, &Vector3::zeros())
+        .is_none());
+    let v = Vector3::new(0.1, -0.05, 0.02);
+    let following = problem.following_velocity(&from, &v).unwrap();
+    // It follows: J·u is the target's velocity (to the solve's damping).
+    let mut moved = from;
+    for (q, u) in moved.q.iter_mut().zip(following.0) {
+        *q += u * 1e-4;
+    }
+    moved.cart = problem
+        .robot()
+        .base()
+        .integrate(from.cart, following.1, 1e-4)
+        .0;
+    let tip_speed = (problem.robot().forward(&moved) - problem.robot().forward(&from)) / 1e-4;
+    assert!((tip_speed - v).norm() < 1e-4 * v.norm(), "{tip_speed:?}");
+    let mut state = from;
+    for (q, u) in state.q.iter_mut().zip(following.0) {
+        *q += u * 0.01;
+    }
+    state.cart = problem
+        .robot()
+        .base()
+        .integrate(from.cart, following.1, 0.01)
+        .0;
+    let ahead = problem.following_state(&from, &state, &following);
+    for i in 0..problem.dim() {
+        assert!((ahead.get(i) - state.get(i)).abs() < 1e-12, "entry {i}");
+    }
+    let at_rest = ([0.0; 7], [0.0; 3]);
+    let stop = problem.stopping_state(&from, &state);
+    let relative = problem.following_state(&from, &state, &at_rest);
+    for i in 0..problem.dim() {
+        assert!((relative.get(i) - stop.get(i)).abs() < 1e-12, "entry {i}");
+    }
+}

@@ -79,6 +79,7 @@ fn digest<const N: usize, const S: usize, O: Objective<N>>(
         let target = Target {
             position: circle.position(k as f64 * problem.ts()) + offset,
             rotation: Some(rotation),
+            velocity: nalgebra::Vector3::zeros(),
         };
         let out = pso.tick(problem, &state, &target).unwrap();
         fold_outcome(&mut d, &out);

@@ -280,6 +280,7 @@ fn bad_targets_and_weights_are_typed_errors_and_change_nothing() {
     let unchecked = Target {
         position: p,
         rotation: Some(Rotation3::from_matrix_unchecked(skew)),
+        velocity: Vector3::zeros(),
     };
     assert_eq!(
         baornn.tick(&problem, &home, &unchecked),

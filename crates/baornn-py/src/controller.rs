@@ -90,6 +90,9 @@ pub struct PyController {
     velocity: Motion<CAPACITY>,
     ticks: u64,
     stall: StallDetector,
+    /// The last tick's target position: the next target's velocity is estimated from it
+    /// (`Target::velocity`, which PSO uses under acceleration limits).
+    last_target: Option<Vector3<f64>>,
 }
 
 impl PyController {
@@ -113,6 +116,7 @@ impl PyController {
         self.state = out.state;
         self.velocity = Motion::new(out.joint_velocities_end, out.base_command)
             .with_joint_accelerations(out.joint_accelerations);
+        self.last_target = Some(target.position);
         self.ticks += 1;
         let tip = self.problem.robot().forward(&out.state);
         let stall = self.stall.update(
@@ -251,6 +255,7 @@ impl PyController {
             velocity,
             ticks: 0,
             stall,
+            last_target: None,
         })
     }
 
@@ -268,7 +273,12 @@ impl PyController {
     ///
     /// `obstacles` (a list of shapes, as `set_obstacles` takes) replaces the obstacles from
     /// this tick on, before it is solved: the caller moves them between ticks this way.
-    #[pyo3(signature = (target, rotation=None, state=None, obstacles=None, velocity=None, acceleration=None))]
+    ///
+    /// `target_velocity=` (3,, m/s) is how fast the target moves; without it the controller
+    /// estimates it from the last tick's target (zero at first and after `reset`). PSO uses
+    /// it under acceleration limits, to value candidates where they would come back to
+    /// following the target rather than where they would stop.
+    #[pyo3(signature = (target, rotation=None, state=None, obstacles=None, velocity=None, acceleration=None, target_velocity=None))]
     #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
@@ -279,9 +289,21 @@ impl PyController {
         obstacles: Option<&Bound<'_, PyAny>>,
         velocity: Option<&Bound<'_, PyAny>>,
         acceleration: Option<&Bound<'_, PyAny>>,
+        target_velocity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyStepResult> {
         let mut t = [0.0; 3];
         read_vector(target, "target", &mut t)?;
+        let target_velocity = match target_velocity.filter(|v| !v.is_none()) {
+            Some(v) => {
+                let mut tv = [0.0; 3];
+                read_vector(v, "target_velocity", &mut tv)?;
+                Vector3::from(tv)
+            }
+            // Estimated from the last target, as the Rust `track` does (zero at first).
+            None => self.last_target.map_or(Vector3::zeros(), |last| {
+                (Vector3::from(t) - last) / self.problem.ts()
+            }),
+        };
         let rotation = match rotation.filter(|r| !r.is_none()) {
             Some(r) => Some(read_rotation(r, "rotation")?),
             None => None,
@@ -304,6 +326,7 @@ impl PyController {
         let goal = Target {
             position: Vector3::from(t),
             rotation,
+            velocity: target_velocity,
         };
         let Some(obstacles) = obstacles.filter(|o| !o.is_none()) else {
             return self.tick(py, &goal, from, velocity);
@@ -373,6 +396,7 @@ impl PyController {
         }
         self.state = self.initial;
         self.velocity = Motion::REST;
+        self.last_target = None;
         self.stall.reset();
         match (seed, state_given) {
             (Some(s), _) => {

@@ -26,10 +26,10 @@ impl<const N: usize, const S: usize> Pso<N, S> {
         n: usize,
     ) {
         if BATCH {
-            ctx.search_value_rows(self.x.rows(n), &mut self.value[..n]);
+            ctx.following_value_rows(self.x.rows(n), &mut self.value[..n]);
         } else {
             for (p, v) in self.value[..n].iter_mut().enumerate() {
-                *v = ctx.search_value(&self.x.state(p));
+                *v = ctx.following_value(&self.x.state(p));
             }
         }
     }
