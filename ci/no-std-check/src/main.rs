@@ -156,9 +156,9 @@ fn solvers() -> f64 {
     }
     let pose = problem.clone().with_objective(TaskObjective::<7>::pose());
     let goal = Target {
-        position: target,
         // The tip's own orientation at home: a rotation without naming nalgebra here.
         rotation: Some(problem.robot().forward_rotation(&black_box(start)).1),
+        ..Target::from(target)
     };
     if let Ok(mut dls) = Dls::<7>::new(DlsParams::default()) {
         if let Ok(out) = dls.tick(&pose, &start, &goal) {
