@@ -552,17 +552,7 @@ fn dls_tracks_the_circle_under_acceleration_limits() {
         .with_acceleration_limits(AccelerationLimits::uniform(10.0, 20.0).unwrap())
         .unwrap();
     let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
-    let summary = track(
-        &problem,
-        &mut dls,
-        &Circle::paper(),
-        &problem.robot().home(),
-        &TrackingOptions::default(),
-        |_| {},
-    )
-    .unwrap();
-    let settled = summary.metrics.settled.mean_position_error;
-    println!("settled mean {:.3} mm", settled * 1e3);
+    let settled = settled_mean_error(&problem, &mut dls, &Circle::paper());
     assert!(settled <= 5e-3, "settled mean {settled} m");
 }
 
@@ -613,26 +603,9 @@ fn dls_leaves_rest_next_to_a_singularity_under_acceleration_limits() {
 /// alone (seed 0).
 #[test]
 fn baornn_searches_from_the_coasting_state_under_acceleration_limits() {
-    let robot = iiwa14::<7>();
-    let limits = AccelerationLimits::default_for(robot.base())
-        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
-    let problem = TrackingProblem::new(robot, 0.01)
-        .unwrap()
-        .with_joint_velocity_limits(true)
-        .with_acceleration_limits(limits)
-        .unwrap();
+    let problem = iiwa14_at_the_default_limits();
     let mut baornn = Baornn::<7>::new(BaornnParams::default(), 0).unwrap();
-    let summary = track(
-        &problem,
-        &mut baornn,
-        &Rectangle::paper(),
-        &problem.robot().home(),
-        &TrackingOptions::default(),
-        |_| {},
-    )
-    .unwrap();
-    let settled = summary.metrics.settled.mean_position_error;
-    println!("settled mean {:.3} mm", settled * 1e3);
+    let settled = settled_mean_error(&problem, &mut baornn, &Rectangle::paper());
     assert!(settled <= 13e-3, "settled mean {settled} m");
 }
 
@@ -687,26 +660,9 @@ fn the_coasting_state_moves_on_at_the_starting_velocity() {
 /// target by its braking distance: 10.3 mm.
 #[test]
 fn pso_follows_a_moving_target_under_acceleration_limits() {
-    let robot = iiwa14::<7>();
-    let limits = AccelerationLimits::default_for(robot.base())
-        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
-    let problem = TrackingProblem::new(robot, 0.01)
-        .unwrap()
-        .with_joint_velocity_limits(true)
-        .with_acceleration_limits(limits)
-        .unwrap();
+    let problem = iiwa14_at_the_default_limits();
     let mut pso = Pso::<7, 128>::new(PsoParams::default(), 0).unwrap();
-    let summary = track(
-        &problem,
-        &mut pso,
-        &Circle::paper(),
-        &problem.robot().home(),
-        &TrackingOptions::default(),
-        |_| {},
-    )
-    .unwrap();
-    let settled = summary.metrics.settled.mean_position_error;
-    println!("settled mean {:.3} mm", settled * 1e3);
+    let settled = settled_mean_error(&problem, &mut pso, &Circle::paper());
     assert!(settled <= 3e-3, "settled mean {settled} m");
 }
 

@@ -289,14 +289,7 @@ fn dls_with_the_velocity_damper_goes_round_the_pillar() {
 /// alone tested it came within 29.3 mm.
 #[test]
 fn the_way_to_a_stop_keeps_the_margin_under_acceleration_limits() {
-    let robot = iiwa14::<7>();
-    let limits = AccelerationLimits::default_for(robot.base())
-        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
-    let free = TrackingProblem::new(robot, 0.01)
-        .unwrap()
-        .with_joint_velocity_limits(true)
-        .with_acceleration_limits(limits)
-        .unwrap();
+    let free = iiwa14_at_the_default_limits();
     let constrained = free
         .clone()
         .with_clearance(pillar_constraint(free.robot()))

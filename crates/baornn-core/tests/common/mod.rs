@@ -353,3 +353,38 @@ pub fn random_obstacles(
     }
     (set, inside)
 }
+
+/// The built-in iiwa14's problem as the Python settings build it by default: Ts = 10 ms,
+/// joint velocity limits on, `AccelerationLimits::default_for` capped at what the drives can
+/// give (`IIWA14_MAX_ACCELERATION`).
+pub fn iiwa14_at_the_default_limits() -> TrackingProblem<7> {
+    let robot = iiwa14::<7>();
+    let limits = AccelerationLimits::default_for(robot.base())
+        .capped(&mm_kinematics::IIWA14_MAX_ACCELERATION);
+    TrackingProblem::new(robot, 0.01)
+        .unwrap()
+        .with_joint_velocity_limits(true)
+        .with_acceleration_limits(limits)
+        .unwrap()
+}
+
+/// The settled mean position error (m) of `solver` tracking `trajectory` on `problem` from
+/// home, with the default options (20 s, settled after 2 s); printed in mm.
+pub fn settled_mean_error<O: Objective<7>>(
+    problem: &TrackingProblem<7, O>,
+    solver: &mut dyn TrackingSolver<7, O>,
+    trajectory: &dyn Trajectory,
+) -> f64 {
+    let summary = track(
+        problem,
+        solver,
+        trajectory,
+        &problem.robot().home(),
+        &TrackingOptions::default(),
+        |_| {},
+    )
+    .unwrap();
+    let settled = summary.metrics.settled.mean_position_error;
+    println!("settled mean {:.3} mm", settled * 1e3);
+    settled
+}
