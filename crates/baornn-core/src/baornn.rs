@@ -217,11 +217,11 @@ impl<const N: usize> Baornn<N> {
         // the robot is the better place to search from while it tracks smoothly.
         if set.has_acceleration_limits() && ctx.budget_cut(evaluations, 1).is_none() {
             let (coast, coast_command) = set.coast();
-            if coast != start && set.admissible(coast) {
-                let g_coast = ctx.search_value(coast);
+            if coast != *start && set.admissible(&coast) {
+                let g_coast = ctx.search_value(&coast);
                 evaluations += 1;
                 if g_coast < g {
-                    (best, wheels, g) = (*coast, coast_command, g_coast);
+                    (best, wheels, g) = (coast, coast_command, g_coast);
                 }
             }
         }

@@ -63,9 +63,9 @@ pub struct FeasibleSet<'a, const N: usize, O = TipPosition> {
     /// See [`FeasibleSet::start`].
     start: RobotState<N>,
     start_command: BaseCommand,
-    /// See [`FeasibleSet::coast`].
-    coast: RobotState<N>,
-    coast_command: BaseCommand,
+    /// The joint velocities the tick starts from (acceleration limits only; see
+    /// [`FeasibleSet::coast`]).
+    previous_joints: [f64; N],
 }
 
 impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
@@ -176,23 +176,12 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             accelerated: accel.is_some(),
             start: *from,
             start_command: problem.robot().base().rest(),
-            coast: *from,
-            coast_command: problem.robot().base().rest(),
+            previous_joints: velocity.joint_velocities,
         };
         if set.accelerated {
             let mut start = *from;
             set.start_command = set.project(&mut start);
             set.start = start;
-            // Θ_k moved on at the velocity the tick starts from, then projected.
-            let mut coast = *from;
-            let dof = problem.robot().dof();
-            for (q, u) in coast.q.iter_mut().zip(&velocity.joint_velocities).take(dof) {
-                *q += u * ts;
-            }
-            let (values, _) = set.previous.values();
-            coast.cart = problem.robot().base().integrate(from.cart, values, ts).0;
-            set.coast_command = set.project(&mut coast);
-            set.coast = coast;
         }
         // `with_clearance` checked that the model fits the robot, so this cannot fail; were
         // it to, a NaN threshold admits no state but the start (which the solvers never test).
@@ -243,9 +232,26 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
     /// robot tracking smoothly will be next, so a search seeded there starts next to the
     /// answer instead of at the braking state [`start`](Self::start). Without acceleration
     /// limits it is the start, Θ_k at rest. It may not be admissible (see
-    /// [`admissible`](Self::admissible)).
-    pub fn coast(&self) -> (&RobotState<N>, BaseCommand) {
-        (&self.coast, self.coast_command)
+    /// [`admissible`](Self::admissible)). Computed when asked for (one projection).
+    pub fn coast(&self) -> (RobotState<N>, BaseCommand) {
+        if !self.accelerated {
+            return (self.start, self.start_command);
+        }
+        let ts = self.problem.ts();
+        let mut coast = self.from;
+        let dof = self.problem.robot().dof();
+        for (q, u) in coast.q.iter_mut().zip(&self.previous_joints).take(dof) {
+            *q += u * ts;
+        }
+        let (values, _) = self.previous.values();
+        coast.cart = self
+            .problem
+            .robot()
+            .base()
+            .integrate(self.from.cart, values, ts)
+            .0;
+        let command = self.project(&mut coast);
+        (coast, command)
     }
 
     /// Whether the problem has a clearance constraint.
@@ -306,10 +312,12 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
     ) -> impl Iterator<Item = RobotState<N>> + 's {
         let ts = self.problem.ts();
         let half = 0.5 * self.problem.braking_time(&self.from, state);
+        // A state that stops at once (half = 0) has no way to test.
+        let fractions: &[f64] = if half > 0.0 { &[0.5, 1.0, 1.5] } else { &[] };
         (1..=BRAKING_TICKS)
             .map(move |k| k as f64 * ts)
             .filter(move |tau| *tau < 2.0 * half)
-            .chain([0.5 * half, half, 1.5 * half])
+            .chain(fractions.iter().map(move |f| f * half))
             .map(move |tau| self.problem.braking_state(&self.from, state, tau))
     }
 

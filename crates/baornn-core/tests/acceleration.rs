@@ -617,7 +617,7 @@ fn the_coasting_state_moves_on_at_the_starting_velocity() {
     let from = robot.home();
     let plain = TrackingProblem::new(robot, 0.01).unwrap();
     let set = FeasibleSet::new(&plain, &from);
-    assert_eq!(set.coast().0, set.start().0);
+    assert_eq!(&set.coast().0, set.start().0);
     let limited = plain
         .clone()
         .with_acceleration_limits(AccelerationLimits::uniform(40.0, 40.0).unwrap())
@@ -650,7 +650,7 @@ fn the_coasting_state_moves_on_at_the_starting_velocity() {
     };
     assert!((w.left - wheels.left).abs() < 1e-6 && (w.right - wheels.right).abs() < 1e-6);
     // S brakes from the same motion, so it is not the coasting state.
-    assert_ne!(set.start().0, coast);
+    assert_ne!(set.start().0, &coast);
 }
 
 /// PSO under the default limits on the paper circle (`track` gives each target its velocity,
