@@ -18,7 +18,7 @@
 
 use mm_kinematics::collision::clearance;
 pub use mm_kinematics::STATE_TOLERANCE;
-use mm_kinematics::{Base, BaseCommand, MobileManipulator, RobotState, StateRows};
+use mm_kinematics::{Base, BaseCommand, BodyVelocity, MobileManipulator, RobotState, StateRows};
 use nalgebra::{Matrix3, Vector3};
 
 pub use crate::clearance::{ClearanceConstraint, CLEARANCE_OBSTACLES, CLEARANCE_SHAPES};
@@ -29,6 +29,25 @@ use crate::objective::{Objective, Target, TipPosition};
 /// The damping λ² (m²/s²·s²) of [`TrackingProblem::following_velocity`]'s solve: enough to keep
 /// it finite at a singularity, too little to matter elsewhere.
 const FOLLOWING_DAMPING: f64 = 1e-6;
+
+/// The largest rate a base command's `values` (the first `n`, as [`BaseCommand::values`]
+/// orders them) asks of what its acceleration limit bounds: the fastest wheel of a cart or of
+/// a mecanum base, the largest body-velocity entry otherwise. A rail's carriage at v stops
+/// v·|v|/(2a) further on, its one speed held for half the time it takes to stop.
+fn peak_rate(base: &Base, values: &[f64; 3], n: usize) -> f64 {
+    let largest = |v: &[f64]| v.iter().fold(0.0f64, |a, s| a.max(s.abs()));
+    match base {
+        Base::Omni(o) => match o.mecanum {
+            Some(w) => largest(&w.wheel_speeds(BodyVelocity {
+                vx: values[0],
+                vy: values[1],
+                omega: values[2],
+            })),
+            None => largest(&values[..n]),
+        },
+        _ => largest(&values[..n]),
+    }
+}
 
 /// One robot, one tick period, one constraint set and one objective `O`: everything a solver
 /// needs.
@@ -399,7 +418,7 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         }
         // The base holds its command for half its stopping time (an exact halving, so this
         // is the same number as 0.5·peak/α).
-        if let (_, Some((values, stop_time))) = self.braking(from, state) {
+        if let Some((values, stop_time)) = self.base_braking(from, state) {
             let half = 0.5 * stop_time;
             if half > 0.0 {
                 stop.cart = self.robot.base().integrate(state.cart, values, half).0;
@@ -412,7 +431,20 @@ impl<const N: usize, O> TrackingProblem<N, O> {
     /// the longest stopping time of a joint (|u|/a) or of the base (its fastest wheel's, or
     /// body entry's, or a rail carriage's); 0 without acceleration limits.
     pub fn braking_time(&self, from: &RobotState<N>, state: &RobotState<N>) -> f64 {
-        self.braking(from, state).0
+        let Some(limits) = &self.acceleration else {
+            return 0.0;
+        };
+        let joints = limits
+            .joint
+            .iter()
+            .enumerate()
+            .take(self.robot.dof())
+            .filter(|(_, a)| **a < f64::INFINITY)
+            .fold(0.0f64, |t, (j, a)| {
+                t.max(((state.q[j] - from.q[j]) / self.ts).abs() / a)
+            });
+        self.base_braking(from, state)
+            .map_or(joints, |(_, stop_time)| joints.max(stop_time))
     }
 
     /// Where the robot is `tau` seconds into the braking that ends at
@@ -447,7 +479,7 @@ impl<const N: usize, O> TrackingProblem<N, O> {
                 out.q[j] = (state.q[j] + moved).clamp(joint.lower, joint.upper);
             }
         }
-        if let (_, Some((values, stop_time))) = self.braking(from, state) {
+        if let Some((values, stop_time)) = self.base_braking(from, state) {
             if stop_time > 0.0 {
                 let t = tau.min(stop_time);
                 let held = t - t * t / (2.0 * stop_time);
@@ -457,41 +489,19 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         out
     }
 
-    /// The braking time and, for a moving base under a finite limit, its command values and
-    /// stopping time.
-    fn braking(
-        &self,
-        from: &RobotState<N>,
-        state: &RobotState<N>,
-    ) -> (f64, Option<([f64; 3], f64)>) {
-        let Some(limits) = &self.acceleration else {
-            return (0.0, None);
-        };
-        let mut longest = 0.0f64;
-        for (j, a) in limits.joint.iter().enumerate().take(self.robot.dof()) {
-            if *a < f64::INFINITY {
-                let u = (state.q[j] - from.q[j]) / self.ts;
-                longest = longest.max(u.abs() / a);
-            }
-        }
+    /// For a moving base under a finite limit, the command values between `from` and `state`
+    /// and how long the base takes to stop from them (its fastest wheel's, body entry's or
+    /// carriage's time, [`peak_rate`]).
+    fn base_braking(&self, from: &RobotState<N>, state: &RobotState<N>) -> Option<([f64; 3], f64)> {
+        let limits = self.acceleration.as_ref()?;
         let base = self.robot.base();
         if !(base.moves() && limits.wheel < f64::INFINITY) {
-            return (longest, None);
+            return None;
         }
-        let command = base.command_between(from.cart, state.cart, self.ts);
-        let (values, n) = command.values();
-        let peak = match (base, command) {
-            (Base::Omni(o), BaseCommand::Body(v)) => match o.mecanum {
-                Some(w) => w.wheel_speeds(v).iter().fold(0.0f64, |a, s| a.max(s.abs())),
-                None => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
-            },
-            // A carriage at v stops v·|v|/(2a) further along the rail: its one speed held for
-            // half the time it takes to stop.
-            (Base::Rail(_), BaseCommand::Rail(v)) => v.abs(),
-            _ => values[..n].iter().fold(0.0f64, |a, s| a.max(s.abs())),
-        };
-        let stop_time = peak / limits.wheel;
-        (longest.max(stop_time), Some((values, stop_time)))
+        let (values, n) = base
+            .command_between(from.cart, state.cart, self.ts)
+            .values();
+        Some((values, peak_rate(base, &values, n) / limits.wheel))
     }
 
     /// The velocity (joints, then the base command's values as
@@ -563,13 +573,11 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         }
         let base = self.robot.base();
         if base.moves() && limits.wheel < f64::INFINITY {
-            let command = base.command_between(from.cart, state.cart, self.ts);
-            let (values, n) = command.values();
-            let peak = values[..n]
-                .iter()
-                .zip(reference)
-                .fold(0.0f64, |a, (v, r)| a.max((v - r).abs()));
-            let half = 0.5 * peak / limits.wheel;
+            let (values, n) = base
+                .command_between(from.cart, state.cart, self.ts)
+                .values();
+            let relative: [f64; 3] = core::array::from_fn(|i| values[i] - reference[i]);
+            let half = 0.5 * peak_rate(base, &relative, n) / limits.wheel;
             if half > 0.0 {
                 let moved = base.integrate(state.cart, values, half).0;
                 let followed = base.integrate(state.cart, *reference, half).0;
@@ -595,15 +603,9 @@ impl<const N: usize, O> TrackingProblem<N, O> {
     ) where
         O: Objective<N>,
     {
-        const BLOCK: usize = 8;
-        let n = states.len().min(values.len());
-        let mut ahead = [RobotState::<N>::default(); BLOCK];
-        for (start, out) in (0..n).step_by(BLOCK).zip(values[..n].chunks_mut(BLOCK)) {
-            for (i, s) in ahead[..out.len()].iter_mut().enumerate() {
-                *s = self.following_state(from, &states.state(start + i), following);
-            }
-            self.value_batch(target, from, &ahead[..out.len()], out);
-        }
+        self.values_at(target, from, states.len(), values, |i| {
+            self.following_state(from, &states.state(i), following)
+        });
     }
 
     /// The value the solvers search with: the objective at `state`, or with acceleration
@@ -657,7 +659,9 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         if self.acceleration.is_none() {
             return self.value_batch(target, from, states, values);
         }
-        self.stopped_values(target, from, states.len(), |i| states[i], values);
+        self.values_at(target, from, states.len(), values, |i| {
+            self.stopping_state(from, &states[i])
+        });
     }
 
     /// [`search_value_batch`](Self::search_value_batch) of states given entry by entry (see
@@ -677,29 +681,31 @@ impl<const N: usize, O> TrackingProblem<N, O> {
                 .objective
                 .value_rows(&self.robot, target, from, states, values);
         }
-        self.stopped_values(target, from, states.len(), |i| states.state(i), values);
+        self.values_at(target, from, states.len(), values, |i| {
+            self.stopping_state(from, &states.state(i))
+        });
     }
 
-    /// g at the stopping states of `n` states (`state(i)` gives state i), `values[i]` for
-    /// state i (the first min(`n`, `values.len()`)), in blocks of 8 on the stack.
-    fn stopped_values(
+    /// g at the states `at(i)` for i < min(`n`, `values.len()`) (the stopping or following
+    /// states of the candidates), `values[i]` for state i, in blocks of 8 on the stack.
+    fn values_at(
         &self,
         target: &Target,
         from: &RobotState<N>,
         n: usize,
-        state: impl Fn(usize) -> RobotState<N>,
         values: &mut [f64],
+        at: impl Fn(usize) -> RobotState<N>,
     ) where
         O: Objective<N>,
     {
         const BLOCK: usize = 8;
         let n = n.min(values.len());
-        let mut stops = [RobotState::<N>::default(); BLOCK];
+        let mut states = [RobotState::<N>::default(); BLOCK];
         for (start, out) in (0..n).step_by(BLOCK).zip(values[..n].chunks_mut(BLOCK)) {
-            for (i, stop) in stops[..out.len()].iter_mut().enumerate() {
-                *stop = self.stopping_state(from, &state(start + i));
+            for (i, state) in states[..out.len()].iter_mut().enumerate() {
+                *state = at(start + i);
             }
-            self.value_batch(target, from, &stops[..out.len()], out);
+            self.value_batch(target, from, &states[..out.len()], out);
         }
     }
 

@@ -708,10 +708,39 @@ fn the_following_state_is_the_stopping_state_relative_to_the_target() {
     for i in 0..problem.dim() {
         assert!((ahead.get(i) - state.get(i)).abs() < 1e-12, "entry {i}");
     }
+    // Relative to standing still it is the stopping state, on every base kind (a mecanum
+    // base's limit bounds its wheel speeds, not its body velocity).
     let at_rest = ([0.0; 7], [0.0; 3]);
-    let stop = problem.stopping_state(&from, &state);
-    let relative = problem.following_state(&from, &state, &at_rest);
-    for i in 0..problem.dim() {
-        assert!((relative.get(i) - stop.get(i)).abs() < 1e-12, "entry {i}");
+    let mut rng = rng(11);
+    for robot in robots_of_every_base() {
+        let problem = TrackingProblem::new(robot, 0.01)
+            .unwrap()
+            .with_acceleration_limits(AccelerationLimits::uniform(20.0, 20.0).unwrap())
+            .unwrap();
+        let from = random_state(&mut rng, problem.robot());
+        let mut state = from;
+        for (q, u) in state
+            .q
+            .iter_mut()
+            .zip([0.5, -0.3, 0.0, 0.8, -0.1, 0.2, 0.05])
+        {
+            *q = (*q + u * 0.01).clamp(-2.0, 2.0);
+        }
+        if problem.robot().base().moves() {
+            state.cart = problem
+                .robot()
+                .base()
+                .integrate(from.cart, [0.3, 0.2, 0.4], 0.01)
+                .0;
+        }
+        let stop = problem.stopping_state(&from, &state);
+        let relative = problem.following_state(&from, &state, &at_rest);
+        for i in 0..problem.dim() {
+            assert!(
+                (relative.get(i) - stop.get(i)).abs() < 1e-12,
+                "{} entry {i}",
+                problem.robot().base().kind()
+            );
+        }
     }
 }
