@@ -21,8 +21,10 @@
 //!    target. With acceleration limits the box is only a·Ts² wide, and scaling the whole
 //!    step by its tightest joint stalls the robot instead: there the variable that leaves
 //!    the box first is fixed on its bound and the rest solved again (saturation in the null
-//!    space, see `saturate_tightest`), and the joint columns are scaled to the stopping
-//!    state the error is measured at (see `stop_columns`);
+//!    space, see `saturate_tightest`), the error is measured where the candidate would
+//!    come back to following the target (where it would stop, for a target at rest;
+//!    [`TickContext::following_state`]), and the joint columns are scaled as the stopping
+//!    state moves (see `stop_columns`);
 //! 5. the best state of the tick is kept.
 //!
 //! # Clearance: a velocity damper, and a back-off that is the guarantee
@@ -552,10 +554,17 @@ fn limit_push(q: f64, lower: f64, upper: f64) -> f64 {
 
 /// Scales each joint's column by how far its stopping point moves per unit of its step,
 /// 1 + |u|/(a·Ts) at tick velocity u = (θ − θ_k)/Ts ([`TrackingProblem::stopping_state`]
-/// stops it u·|u|/(2a) further on): the error is measured at the stopping state, and a step
-/// solved with the plain columns overshoots it by that factor, which with saturation
-/// ([`saturate_tightest`]) turns into full-scale accelerations back and forth round a
-/// still target.
+/// stops it u·|u|/(2a) further on): for a still target the error is measured at the
+/// stopping state, and a step solved with the plain columns overshoots it by that factor,
+/// which with saturation ([`saturate_tightest`]) turns into full-scale accelerations back
+/// and forth round the target.
+///
+/// For a moving target the error is measured at the following state, which moves by
+/// 1 + |u − u_f|/(a·Ts) per unit of step (u_f the following velocity), less than this. The
+/// columns stay the stopping state's all the same: a shorter step than the linearisation
+/// asks for. Why: with the following state's own columns, DLS took joint 6 onto its velocity
+/// limit at a corner of the rectangle and swung 123 mm off (kinematic, default limits); with
+/// these its settled maximum there is 4.5 mm.
 fn stop_columns<const R: usize, const N: usize, O>(
     problem: &TrackingProblem<N, O>,
     current: &RobotState<N>,
@@ -652,15 +661,16 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
         let mut best = *start;
         let mut best_command = start_command;
         let accelerated = set.has_acceleration_limits();
-        // Candidates are valued where they would stop (see `TrackingProblem::search_value`).
-        let stopping = |state: &RobotState<N>| problem.stopping_state(current, state);
+        // Candidates are valued where they would come back to following the target, which
+        // for a target at rest is where they would stop (`TickContext::following_state`).
+        let valued = |state: &RobotState<N>| ctx.following_state(state);
         // The pose path's first Jacobian pass is at Θ_k: without acceleration limits the
         // start is Θ_k, and that pass scores it too.
         let mut first_pass = (!position_only && !accelerated).then(|| robot.pose_jacobian(current));
         let mut g_best = first_pass
             .as_ref()
             .and_then(|jac| objective.task_value_at(&jac.position, &jac.rotation, target))
-            .unwrap_or_else(|| objective.task_value(robot, target, current, &stopping(start)));
+            .unwrap_or_else(|| objective.task_value(robot, target, current, &valued(start)));
         let g_start = g_best;
         let mut evaluations = 1u32;
 
@@ -695,10 +705,10 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                 };
                 let (tip, nb) = robot.jacobian(&candidate, &mut cols.joints, &mut cols.base);
                 cols.nb = nb;
-                // With acceleration limits, the error where the candidate would stop.
+                // With acceleration limits, the error where the candidate is valued.
                 let tip = if accelerated {
                     stop_columns(problem, current, &candidate, &mut cols.joints);
-                    robot.forward(&problem.stopping_state(current, &candidate))
+                    robot.forward(&valued(&candidate))
                 } else {
                     tip
                 };
@@ -816,7 +826,7 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
             command = projected.values().0;
             candidate = proposal;
             let mut chosen = projected;
-            let mut g = objective.task_value(robot, target, current, &stopping(&candidate));
+            let mut g = objective.task_value(robot, target, current, &valued(&candidate));
             evaluations += 1;
             iterations += 1;
             if let (true, Some(plain)) = (g >= g_best, plain) {
@@ -833,7 +843,7 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                     if set.has_clearance() && !set.admissible(&proposal) {
                         continue;
                     }
-                    let value = objective.task_value(robot, target, current, &stopping(&proposal));
+                    let value = objective.task_value(robot, target, current, &valued(&proposal));
                     evaluations += 1;
                     if value < g {
                         (candidate, command, g) = (proposal, projected.values().0, value);

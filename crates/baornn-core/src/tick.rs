@@ -156,7 +156,7 @@ impl<'a, const N: usize, O: Objective<N>> TickContext<'a, N, O> {
 
     /// Where the search starts, with the base command that reaches it
     /// ([`FeasibleSet::start`]: Θ_k at rest, or the nearest state the acceleration limits
-    /// allow); always admissible.
+    /// allow); the solvers return it at worst, untested ([`FeasibleSet::start`]).
     #[inline]
     pub fn start(&self) -> (&RobotState<N>, BaseCommand) {
         self.set.start()
@@ -189,17 +189,29 @@ impl<'a, const N: usize, O: Objective<N>> TickContext<'a, N, O> {
             .search_value_rows(self.target, self.current, states, values)
     }
 
+    /// The state a tick that follows the target values `state` at: under acceleration
+    /// limits, where it would come back to following a moving target
+    /// ([`TrackingProblem::following_state`]), or where it would stop for a target at rest
+    /// ([`TrackingProblem::stopping_state`]); `state` itself without them. What DLS
+    /// linearises at and PSO compares by.
+    #[inline]
+    pub fn following_state(&self, state: &RobotState<N>) -> RobotState<N> {
+        match &self.following {
+            Some(f) => self.problem.following_state(self.current, state, f),
+            None => self.problem.stopping_state(self.current, state),
+        }
+    }
+
     /// [`search_value`](Self::search_value), except that under acceleration limits a moving
     /// target's candidates are valued where they would come back to following it
-    /// ([`TrackingProblem::following_state`]) instead of where they would stop: PSO's
-    /// value.
+    /// ([`following_state`](Self::following_state)) instead of where they would stop: the
+    /// value of PSO and DLS.
     #[inline]
     pub fn following_value(&self, state: &RobotState<N>) -> f64 {
         match &self.following {
-            Some(f) => {
-                let ahead = self.problem.following_state(self.current, state, f);
-                self.problem.value(self.target, self.current, &ahead)
-            }
+            Some(_) => self
+                .problem
+                .value(self.target, self.current, &self.following_state(state)),
             None => self.search_value(state),
         }
     }

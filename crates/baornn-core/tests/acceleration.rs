@@ -666,6 +666,25 @@ fn pso_follows_a_moving_target_under_acceleration_limits() {
     assert!(settled <= 3e-3, "settled mean {settled} m");
 }
 
+/// DLS under the default limits on the paper paths measures its error where a candidate
+/// would come back to following the target (`TickContext::following_state`): settled mean
+/// 0.48, 0.61 and 0.71 mm on the circle, rectangle and rhodonea. Measured where it would stop
+/// it lags a moving target: 0.33 and 1.42 mm on the circle and the rectangle.
+#[test]
+fn dls_follows_a_moving_target_under_acceleration_limits() {
+    let problem = iiwa14_at_the_default_limits();
+    let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
+    let paths: [(&str, &dyn Trajectory); 3] = [
+        ("circle", &Circle::paper()),
+        ("rectangle", &Rectangle::paper()),
+        ("rhodonea", &Rhodonea::paper()),
+    ];
+    for (name, path) in paths {
+        let settled = settled_mean_error(&problem, &mut dls, path);
+        assert!(settled <= 1e-3, "{name}: settled mean {settled} m");
+    }
+}
+
 /// The following state: the stopping state for a target at rest, the state itself for a
 /// robot already moving at the following velocity, and in between the stopping state of the
 /// velocity relative to it.
