@@ -12,7 +12,8 @@
 //! With a clearance constraint ([`TrackingProblem::with_clearance`]) step 4 also asks that Θ'
 //! be [admissible](crate::FeasibleSet::admissible) (tested only for improving candidates, so
 //! it costs nothing when a step fails anyway); a rejected Θ' leaves Θ as it was, and the
-//! tick ends at worst at Θ_k, which is always admissible. The antennae are not tested: they
+//! tick ends at worst at its start (Θ_k, or S under acceleration limits), which is not
+//! tested. The antennae are not tested: they
 //! only pick the step's sign.
 //!
 //! The paper's text loses its two constants; here λ = c1·√g (or the linear rule λ = c1·g) with

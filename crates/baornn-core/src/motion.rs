@@ -42,14 +42,15 @@
 //! joints only.
 //!
 //! Each tick starts from the state nearest to standing still that the limits allow,
-//! S = P_Ω(Θ_k) ([`FeasibleSet::start`](crate::FeasibleSet::start)): Θ_k itself when the
-//! robot may stop within the tick, braking as hard as allowed otherwise. With a clearance
+//! S ([`FeasibleSet::start`](crate::FeasibleSet::start): P_Ω(Θ_k) for the joints, the base
+//! slowed as a whole): Θ_k itself when the robot may stop within the tick, braking as hard
+//! as allowed otherwise. With a clearance
 //! constraint a state is admissible when it and the state braking hardest from it ends at
 //! ([`TrackingProblem::stopping_state`](crate::TrackingProblem::stopping_state)) keep the
-//! tick's threshold min(margin, clearance(Θ_k), clearance(S), clearance(stop of S)), so
-//! the robot keeps a way to stop clear of every obstacle (a viability rule; the path
-//! between the two states is not tested, so the margin holds to within what braking
-//! sweeps between them).
+//! tick's threshold min(margin, clearance(Θ_k)), and so do the states on the way (a viability
+//! rule: the robot keeps a way to stop clear of every obstacle; the way is tested at a few
+//! instants, so the margin holds to within what braking sweeps between them). S keeps the
+//! base's curvature, the way the stopping state assumes, and is not tested.
 
 use mm_kinematics::{Base, BaseCommand};
 

@@ -34,7 +34,7 @@ const FOLLOWING_DAMPING: f64 = 1e-6;
 /// orders them) asks of what its acceleration limit bounds: the fastest wheel of a cart or of
 /// a mecanum base, the largest body-velocity entry otherwise. A rail's carriage at v stops
 /// v·|v|/(2a) further on, its one speed held for half the time it takes to stop.
-fn peak_rate(base: &Base, values: &[f64; 3], n: usize) -> f64 {
+pub(crate) fn peak_rate(base: &Base, values: &[f64; 3], n: usize) -> f64 {
     let largest = |v: &[f64]| v.iter().fold(0.0f64, |a, s| a.max(s.abs()));
     match base {
         Base::Omni(o) => match o.mecanum {

@@ -24,14 +24,16 @@
 //! projection: [`FeasibleSet::admissible`] tests a state against the tick's threshold
 //! min(margin, clearance(Θ_k)), computed once in [`FeasibleSet::new`], and each solver
 //! rejects or backs off from what fails it (see their module docs). The tick's start
-//! ([`FeasibleSet::start`], Θ_k without acceleration limits) is always admissible.
+//! ([`FeasibleSet::start`]) is never tested: Θ_k without acceleration limits is admissible,
+//! and with them S, braking as hard as they allow, is all the robot can do; every solver
+//! returns it at worst.
 
 use mm_kinematics::collision::{clearance, clearance_at_least};
 use mm_kinematics::{BaseCommand, CartPose, PoseRows, RobotState, Width};
 
 use crate::motion::{braking_speed, jerk_velocity_range, joint_velocity_range, Motion};
 use crate::objective::TipPosition;
-use crate::problem::TrackingProblem;
+use crate::problem::{peak_rate, TrackingProblem};
 
 /// An OpEn-style projection: maps any proposal to a member of the set.
 pub trait Constraint<const N: usize> {
@@ -181,37 +183,55 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
         if set.accelerated {
             let mut start = *from;
             set.start_command = set.project(&mut start);
+            if let Some(values) = set.braking_values() {
+                let (pose, command) = problem.robot().base().integrate(from.cart, values, ts);
+                (start.cart, set.start_command) = (pose, command);
+            }
             set.start = start;
         }
         // `with_clearance` checked that the model fits the robot, so this cannot fail; were
-        // it to, a NaN threshold admits no state but the start (which the solvers never test).
+        // it to, a NaN threshold admits no state (the solvers then return the start, which
+        // they never test).
+        //
+        // With acceleration limits the threshold is not lowered to what braking from S keeps.
+        // It once was, so that S passed the test; but braking from S is tested at other
+        // instants than braking from the state before it, so the threshold slipped a little
+        // below the margin each tick and the next state could take it lower still. PSO ran
+        // 28 mm into a 50 mm margin that way (kinematic, the pillar scenario with the chassis
+        // in the model) and touched the pillar in MuJoCo. S needs no test: braking as hard as
+        // the limits allow is all the robot can do, and every solver returns it at worst.
         let threshold = problem.clearance().map(|c| {
-            let distance = |state: &RobotState<N>| {
-                let poses = problem.robot().link_poses(state);
-                clearance(c.model(), &poses, c.obstacles().as_slice())
-                    .ok()
-                    .map(|now| now.distance)
-            };
-            let threshold = distance(from).map(|now| c.margin().min(now));
-            // With acceleration limits S and where braking from S ends bound it too, so that
-            // S stays admissible under the stopping-state rule of `admissible`.
-            let threshold = if set.accelerated && set.start != *from {
-                let stop = problem.stopping_state(from, &set.start);
-                let mut threshold = threshold
-                    .zip(distance(&set.start))
-                    .zip(distance(&stop))
-                    .map(|((t, s), b)| t.min(s).min(b));
-                for on_the_way in set.braking_checks(&set.start) {
-                    threshold = threshold.zip(distance(&on_the_way)).map(|(t, d)| t.min(d));
-                }
-                threshold
-            } else {
-                threshold
-            };
-            threshold.unwrap_or(f64::NAN)
+            let poses = problem.robot().link_poses(from);
+            clearance(c.model(), &poses, c.obstacles().as_slice())
+                .map_or(f64::NAN, |now| c.margin().min(now.distance))
         });
         set.threshold = threshold;
         set
+    }
+
+    /// The base command of the start S under acceleration limits: the previous one slowed
+    /// as a whole, its fastest wheel (or body entry, or carriage) by the tick's change, the
+    /// others in proportion; `None` for a base at rest or without a base.
+    ///
+    /// Why not the projection of Θ_k: for a cart that clamps each wheel towards zero on its
+    /// own, so a turning cart's slower wheel stops first and the cart pivots round it, off
+    /// the path the stopping state and the braking states of the clearance rule assume
+    /// (every wheel slowed at one rate, keeping the curvature). Braking from a state the
+    /// rule had admitted then ran the cart 40 mm into the margin (PSO, the pillar, default
+    /// limits). For an omnidirectional base or a rail the projection is this already.
+    fn braking_values(&self) -> Option<[f64; 3]> {
+        let base = self.problem.robot().base();
+        let (values, n) = self.previous.values();
+        if n == 0 || n != base.columns() {
+            return None;
+        }
+        let peak = peak_rate(base, &values, n);
+        let keep = if peak > self.base_change {
+            1.0 - self.base_change / peak
+        } else {
+            0.0
+        };
+        Some(values.map(|v| v * keep))
     }
 
     /// Whether the problem has acceleration limits.
@@ -222,7 +242,9 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
 
     /// The state each solver starts the tick from, and the base command that reaches it:
     /// Θ_k at rest without acceleration limits; with them S = P_Ω(Θ_k), the state nearest to
-    /// standing still (Θ_k when the robot may stop within the tick). It is always admissible.
+    /// standing still (Θ_k when the robot may stop within the tick), its base slowed keeping
+    /// its curvature. It is not tested against the clearance threshold: without acceleration
+    /// limits it is Θ_k, which keeps it; with them braking hardest is all the robot can do.
     pub fn start(&self) -> (&RobotState<N>, BaseCommand) {
         (&self.start, self.start_command)
     }
@@ -260,9 +282,8 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
         self.threshold.is_some()
     }
 
-    /// This tick's clearance threshold min(margin, clearance(Θ_k)) (and clearance(S) with
-    /// acceleration limits, see [`crate::motion`]), metres; `None` without a
-    /// clearance constraint.
+    /// This tick's clearance threshold min(margin, clearance(Θ_k)), metres; `None` without
+    /// a clearance constraint.
     pub fn clearance_threshold(&self) -> Option<f64> {
         self.threshold
     }

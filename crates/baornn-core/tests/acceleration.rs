@@ -250,7 +250,8 @@ fn run_property<S: TrackingSolver<7>>(make: impl Fn(u64) -> S, seed: u64, label:
             }
         }
 
-        // Clearance: never below min(margin, clearance(Θ_k), clearance(S)).
+        // Clearance: never below min(margin, clearance(Θ_k)), unless the tick brakes as hard
+        // as it may (the start S, which is not tested).
         if let Some(threshold) = threshold {
             let now = clearance_of(&problem, &from);
             let c = problem.clearance().unwrap();
@@ -259,10 +260,10 @@ fn run_property<S: TrackingSolver<7>>(make: impl Fn(u64) -> S, seed: u64, label:
             }
             let after = clearance_of(&problem, &out.state);
             assert!(
-                after >= threshold - 1e-12,
+                after >= threshold - 1e-12 || out.state == start,
                 "{context}: clearance {after} below the threshold {threshold}"
             );
-            assert!(threshold <= c.margin().min(now));
+            assert_eq!(threshold, c.margin().min(now), "{context}");
         }
 
         // The same tick without the limits changes some velocity by more.
@@ -533,11 +534,21 @@ fn the_tick_box_is_built_around_the_previous_velocity() {
     });
     let set = FeasibleSet::with_velocity(&problem, &from, &moving);
     let (start, command) = set.start();
-    // The start brakes as hard as allowed: 0.5 − a·Ts, wheels 2 − 0.04 and 1 − 0.04.
+    // The start brakes as hard as allowed: 0.5 − a·Ts; the faster wheel 2 − 0.04, the other
+    // in proportion, 1 − 0.02, so that the cart keeps its curvature.
     assert!(((start.q[1] - from.q[1]) / ts - (0.5 - a * ts)).abs() < 1e-12);
     let w = command.wheel_speeds().unwrap();
     assert!(
-        (w.left - (2.0 - 4.0 * ts)).abs() < 1e-12 && (w.right - (1.0 - 4.0 * ts)).abs() < 1e-12
+        (w.left - (2.0 - 4.0 * ts)).abs() < 1e-12 && (w.right - (1.0 - 2.0 * ts)).abs() < 1e-12,
+        "{w:?}"
+    );
+    let cart = match problem.robot().base() {
+        Base::DiffDrive(c) => *c,
+        _ => unreachable!(),
+    };
+    let expected = cart.integrate(from.cart, w, ts);
+    assert!(
+        (start.cart.x - expected.x).abs() < 1e-12 && (start.cart.psi - expected.psi).abs() < 1e-12
     );
 }
 

@@ -330,3 +330,31 @@ fn braking_states_run_from_the_state_to_the_stopping_state() {
     let mid = problem.braking_state(&from, &state, 0.02);
     assert!((mid.q[3] - (state.q[3] + 0.012)).abs() < 1e-12);
 }
+
+/// Under acceleration limits the threshold stays min(margin, clearance(Θ_k)), and the start S
+/// brakes the cart keeping its curvature, as the stopping state assumes. The threshold used
+/// to be lowered to what braking from S keeps, and it then slipped below the margin tick by
+/// tick (braking from S is tested at other instants than braking from the state before);
+/// and S clamped each wheel on its own, so a turning cart pivoted round its slower wheel, off
+/// the path the rule had tested. This PSO came within 9.7 mm of the pillar with only the
+/// threshold kept, 47.6 mm with only the braking changed, 50.0 mm with both.
+#[test]
+fn the_threshold_does_not_slip_below_the_margin_under_acceleration_limits() {
+    let free = iiwa14_at_the_default_limits();
+    let constrained = free
+        .clone()
+        .with_clearance(pillar_constraint(free.robot()))
+        .unwrap();
+    let mut pso = Pso::<7, 8>::new(
+        PsoParams {
+            swarm_size: Some(8),
+            max_iterations: Some(4),
+            ..PsoParams::default()
+        },
+        1,
+    )
+    .unwrap();
+    let (error, kept) = pillar_run(&constrained, &constrained, &mut pso);
+    println!("settled error {error:.4} m, min clearance {kept:.4} m (margin {MARGIN})");
+    assert!(kept >= MARGIN - 1e-3, "came within {kept} m");
+}

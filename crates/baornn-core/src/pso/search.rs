@@ -35,15 +35,20 @@ impl<const N: usize, const S: usize> Pso<N, S> {
     }
 
     /// Sets the value of every particle of `..n` that breaks the clearance constraint to +∞:
-    /// of every particle in the initial swarm, and later only of those whose value would
-    /// improve their personal best (the others change nothing, and the test, which follows
-    /// the way to a stop under acceleration limits, is the costly part of an iteration).
+    /// of every particle in the initial swarm but particle 0, the tick's start (never tested:
+    /// see [`FeasibleSet::start`]), and later only of those whose value would improve their
+    /// personal best (the others change nothing, and the test, which follows the way to a
+    /// stop under acceleration limits, is the costly part of an iteration).
     fn reject_inadmissible<O>(&mut self, set: &FeasibleSet<'_, N, O>, n: usize, initial: bool) {
         if !set.has_clearance() {
             return;
         }
         for (p, v) in self.value[..n].iter_mut().enumerate() {
-            let matters = initial || *v < self.best_value[p];
+            let matters = if initial {
+                p > 0
+            } else {
+                *v < self.best_value[p]
+            };
             if matters && *v < f64::INFINITY && !set.admissible(&self.x.state(p)) {
                 *v = f64::INFINITY;
             }
