@@ -177,10 +177,10 @@ def flips_and_excess(run, jerk=None):
 
 @pytest.mark.parametrize("solver,flips,limit", [
     # Measured over 1801 settled ticks, seed 0: without the jerk limit BAORNN 799 and DLS
-    # 837 flips; with it 0 and 1, and 0 and 6 ticks beyond j·Ts (DLS braking towards a
-    # position limit, where the hard limit wins).
+    # 288 flips; with it 0 and 0, and 0 and 0 ticks beyond j·Ts (DLS used to have 1 and 6,
+    # braking towards a position limit, where the hard limit wins).
     ("baornn", 799, (0, 0)),
-    ("dls", 837, (1, 6)),
+    ("dls", 288, (1, 6)),
 ])
 def test_a_jerk_limit_removes_the_acceleration_flips(robot, solver, flips, limit):
     path = baornn.paper_trajectories()["circle"]
@@ -193,7 +193,7 @@ def test_a_jerk_limit_removes_the_acceleration_flips(robot, solver, flips, limit
     assert got_flips <= limit[0] and excess <= limit[1], (got_flips, excess)
     assert np.abs(run.joint_acceleration).max() <= A * (1 + 1e-6)
     assert run.params["joint_jerk"] == [JERK]
-    # Tracking holds (settled mean 4.8 mm for BAORNN, 23.9 mm for DLS; 4.7 and 29.8 without).
+    # Tracking holds (settled mean 4.8 mm for BAORNN, 10.0 mm for DLS; 4.7 and 10.1 without).
     assert run.position_error[run.t >= 2.0].mean() < 0.03
 
 
@@ -249,8 +249,9 @@ def test_bad_jerk_limits_are_value_errors(robot, kw, message):
 
 
 def test_pso_follows_the_target_velocity(robot):
-    # track gives each target its velocity over the tick; a Controller loop that passes the
-    # same target_velocity= reproduces it, and one that passes zero (a target at rest, the
+    # track gives each target its velocity over the tick from the target before (zero at the
+    # first), as Controller.step estimates it; a Controller loop that passes the same
+    # target_velocity= reproduces it, and one that passes zero (a target at rest, the
     # stopping rule) does not. Under the defaults PSO tracks the circle at 0.76 mm with it
     # and 10.3 mm without (crates/baornn-core/tests/acceleration.rs).
     path = baornn.paper_trajectories()["circle"]
@@ -259,7 +260,8 @@ def test_pso_follows_the_target_velocity(robot):
     still = baornn.Controller(robot, solver="pso", seed=0)
     differs = False
     for k, t in enumerate(run.t):
-        res = given.step(path(t), target_velocity=(path(t) - path(t - TS)) / TS)
+        velocity = (path(t) - path(t - TS)) / TS if k else np.zeros(3)
+        res = given.step(path(t), target_velocity=velocity)
         np.testing.assert_array_equal(res.state, run.states[k])
         differs |= not np.array_equal(still.step(path(t), target_velocity=np.zeros(3)).state,
                                       run.states[k])

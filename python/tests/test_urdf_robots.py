@@ -124,7 +124,8 @@ def _in_front_of_a_fixed_arm(traj):
     [
         ("baornn", {"iterations": 8}, 2e-3),
         ("pso", {"swarm_size": 20, "max_iterations": 20}, 5e-3),
-        ("dls", {}, 1e-4),
+        # DLS 0.16 / 0.22 / 0.25 mm (under 0.1 mm before it followed moving targets).
+        ("dls", {}, 5e-4),
     ],
 )
 def test_a_fixed_base_arm_from_its_urdf_tracks_the_paper_paths(solver, kwargs, bound):

@@ -23,8 +23,8 @@
 //!    the box first is fixed on its bound and the rest solved again (saturation in the null
 //!    space, see `saturate_tightest`), the error is measured where the candidate would
 //!    come back to following the target (where it would stop, for a target at rest;
-//!    [`TickContext::following_state`]), and the joint columns are scaled as the stopping
-//!    state moves (see `stop_columns`);
+//!    [`TickContext::following_state`]), and the columns are scaled as that point moves
+//!    (see `valued_columns`);
 //! 5. the best state of the tick is kept.
 //!
 //! # Clearance: a velocity damper, and a back-off that is the guarantee
@@ -92,7 +92,7 @@ use crate::budget::{check_duration, default_clock, Clock, TickBudget};
 use crate::error::CoreError;
 use crate::motion::Motion;
 use crate::objective::{Residual, Target};
-use crate::problem::TrackingProblem;
+use crate::problem::{peak_rate, TrackingProblem};
 use crate::projection::Constraint;
 use crate::solver::{TickOutcome, TrackingSolver};
 use crate::tick::{SearchStats, TickContext};
@@ -552,34 +552,73 @@ fn limit_push(q: f64, lower: f64, upper: f64) -> f64 {
     }
 }
 
-/// Scales each joint's column by how far its stopping point moves per unit of its step,
-/// 1 + |u|/(a·Ts) at tick velocity u = (θ − θ_k)/Ts ([`TrackingProblem::stopping_state`]
-/// stops it u·|u|/(2a) further on): for a still target the error is measured at the
-/// stopping state, and a step solved with the plain columns overshoots it by that factor,
-/// which with saturation ([`saturate_tightest`]) turns into full-scale accelerations back
-/// and forth round the target.
+/// How far [`valued_columns`] leans from the following state's sensitivity towards the
+/// stopping state's (0: the following state's own, 1: the stopping state's).
+pub const STOPPING_SHARE: f64 = 0.25;
+
+/// Scales the columns by how far the point the error is measured at moves per unit of step.
+/// A joint at tick velocity u = (θ − θ_k)/Ts stops u·|u|/(2a) further on
+/// ([`TrackingProblem::stopping_state`]), so its stopping point moves by 1 + |u|/(a·Ts) per
+/// unit of step; its following point ([`TrackingProblem::following_state`], following
+/// velocity u_f) by 1 + |u − u_f|/(a·Ts). For a moving target the base's columns scale the
+/// same way with its fastest wheel's speed (or body entry's, or the carriage's) and the
+/// wheel limit; for a still one they are left as they are (the base's stopping state is an
+/// approximation, its fastest entry's time for every entry, and scaled by it DLS swung an
+/// omnidirectional base 84 mm off a step target). Without the scale a step overshoots the
+/// valued point by that factor, which with saturation ([`saturate_tightest`]) turns into
+/// full-scale accelerations back and forth round a still target.
 ///
-/// For a moving target the error is measured at the following state, which moves by
-/// 1 + |u − u_f|/(a·Ts) per unit of step (u_f the following velocity), less than this. The
-/// columns stay the stopping state's all the same: a shorter step than the linearisation
-/// asks for. Why: with the following state's own columns, DLS took joint 6 onto its velocity
-/// limit at a corner of the rectangle and swung 123 mm off (kinematic, default limits); with
-/// these its settled maximum there is 4.5 mm.
-fn stop_columns<const R: usize, const N: usize, O>(
+/// The scale is 1 + (s·|u| + (1 − s)·|u − u_f|)/(a·Ts) with s = [`STOPPING_SHARE`]: for a
+/// still target (u_f = 0) the stopping state's, for a moving one a step a little shorter
+/// than the following state's linearisation asks for. Why (default limits, the paper
+/// paths, kinematic settled mean on circle / rectangle / rhodonea, and in MuJoCo): s = 0
+/// overshoots the rectangle's corners (0.42 / 1.18 / 0.37 mm, up to 30 mm at a corner;
+/// 48 mm in MuJoCo); s = 1 chatters (409 settled ticks with some joint's acceleration
+/// flipping by 1.9·a_max or more on the circle; with the base columns left unscaled too, 733
+/// and 956 on the rectangle and the rhodonea, and joint 2 at its torque limit 2.6 % of the
+/// time in MuJoCo); s = 0.1 gives 1.0 mm on the rectangle in MuJoCo, s = 0.5 2.0 mm
+/// kinematic; s = 0.25 gives 0.25 / 0.76 / 0.34 mm (MuJoCo 0.24 / 0.84 / 0.35 mm), no
+/// flips. On a fixed arm (40 rad/s², the paper paths in a vertical plane) it costs
+/// accuracy: 0.16 / 0.22 / 0.25 mm, where measured at the stopping state DLS stayed under
+/// 0.1 mm.
+fn valued_columns<const R: usize, const N: usize, O>(
     problem: &TrackingProblem<N, O>,
     current: &RobotState<N>,
     candidate: &RobotState<N>,
-    columns: &mut [SVector<f64, R>; N],
+    command: &[f64; 3],
+    following: Option<&([f64; N], [f64; 3])>,
+    cols: &mut TaskColumns<R, N>,
 ) {
     let Some(limits) = problem.acceleration_limits() else {
         return;
     };
     let ts = problem.ts();
-    for (j, col) in columns.iter_mut().enumerate().take(problem.robot().dof()) {
+    let (joints, reference) = following.map_or(([0.0; N], [0.0; 3]), |f| *f);
+    let scale = |own: f64, relative: f64, a: f64| {
+        1.0 + (STOPPING_SHARE * own + (1.0 - STOPPING_SHARE) * relative) / (a * ts)
+    };
+    for (j, col) in cols
+        .joints
+        .iter_mut()
+        .enumerate()
+        .take(problem.robot().dof())
+    {
         let a = limits.joint[j];
         if a < f64::INFINITY {
             let u = (candidate.q[j] - current.q[j]) / ts;
-            *col *= 1.0 + u.abs() / (a * ts);
+            *col *= scale(u.abs(), (u - joints[j]).abs(), a);
+        }
+    }
+    let (base, nb) = (problem.robot().base(), cols.nb);
+    if nb > 0 && limits.wheel < f64::INFINITY && following.is_some() {
+        let relative: [f64; 3] = core::array::from_fn(|i| command[i] - reference[i]);
+        let s = scale(
+            peak_rate(base, command, nb),
+            peak_rate(base, &relative, nb),
+            limits.wheel,
+        );
+        for col in cols.base[..nb].iter_mut() {
+            *col *= s;
         }
     }
 }
@@ -707,7 +746,15 @@ impl<const N: usize, O: Residual<N>> TrackingSolver<N, O> for Dls<N> {
                 cols.nb = nb;
                 // With acceleration limits, the error where the candidate is valued.
                 let tip = if accelerated {
-                    stop_columns(problem, current, &candidate, &mut cols.joints);
+                    let following = ctx.following_velocity();
+                    valued_columns(
+                        problem,
+                        current,
+                        &candidate,
+                        &command_now,
+                        following,
+                        &mut cols,
+                    );
                     robot.forward(&valued(&candidate))
                 } else {
                     tip

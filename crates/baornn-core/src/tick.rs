@@ -148,6 +148,14 @@ impl<'a, const N: usize, O: Objective<N>> TickContext<'a, N, O> {
         self.target
     }
 
+    /// The velocity with which the robot follows the target ([`TrackingProblem::following_velocity`]:
+    /// joints, then the base command's values), `None` without acceleration limits or for a
+    /// target at rest.
+    #[inline]
+    pub fn following_velocity(&self) -> Option<&([f64; N], [f64; 3])> {
+        self.following.as_ref()
+    }
+
     /// The tick's feasible set.
     #[inline]
     pub fn set(&self) -> &FeasibleSet<'a, N, O> {

@@ -8,6 +8,7 @@
 //! (or into a caller's slice with [`record_into`]).
 
 use mm_kinematics::RobotState;
+use nalgebra::Vector3;
 
 use crate::error::CoreError;
 use crate::metrics::{MetricsAccumulator, TrackingMetrics};
@@ -148,15 +149,22 @@ where
     let mut state = initial;
     let mut velocity = *initial_velocity;
     let mut evaluations = 0u64;
+    let mut previous_reference = None;
     for k in 0..ticks {
         let t = (k + 1) as f64 * ts;
         let reference = trajectory.position(t);
-        // The target's velocity over the tick, as a controller fed only the targets would
-        // estimate it.
+        // The target's velocity over the tick, as a controller fed only the targets
+        // estimates it (the Python `Controller.step`): from the target before, zero at the
+        // first tick.
+        let velocity_of_target = match previous_reference {
+            Some(before) => (reference - before) / ts,
+            None => Vector3::zeros(),
+        };
+        previous_reference = Some(reference);
         let goal = Target {
             position: reference,
             rotation: trajectory.rotation(t),
-            velocity: (reference - trajectory.position(t - ts)) / ts,
+            velocity: velocity_of_target,
         };
         let out = solver.tick_from(problem, &state, &velocity, &goal)?;
         let from = state;

@@ -679,11 +679,17 @@ fn pso_follows_a_moving_target_under_acceleration_limits() {
 
 /// DLS under the default limits on the paper paths measures its error where a candidate
 /// would come back to following the target (`TickContext::following_state`): settled mean
-/// 0.48, 0.61 and 0.71 mm on the circle, rectangle and rhodonea. Measured where it would stop
-/// it lags a moving target: 0.33 and 1.42 mm on the circle and the rectangle.
+/// 0.25, 0.76 and 0.34 mm on the circle, rectangle and rhodonea, and no settled tick where a
+/// joint's acceleration flips by 1.9·a_max or more. Measured where it would stop it lagged
+/// a moving target (0.33 and 1.42 mm on the circle and the rectangle); with the columns
+/// scaled as the stopping state moves it chattered (733 and 956 ticks with a flip on the
+/// rectangle and the rhodonea); with them scaled as the following state moves it overshot
+/// the rectangle's corners (1.18 mm).
 #[test]
 fn dls_follows_a_moving_target_under_acceleration_limits() {
     let problem = iiwa14_at_the_default_limits();
+    let limits = *problem.acceleration_limits().unwrap();
+    let ts = problem.ts();
     let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
     let paths: [(&str, &dyn Trajectory); 3] = [
         ("circle", &Circle::paper()),
@@ -691,8 +697,39 @@ fn dls_follows_a_moving_target_under_acceleration_limits() {
         ("rhodonea", &Rhodonea::paper()),
     ];
     for (name, path) in paths {
-        let settled = settled_mean_error(&problem, &mut dls, path);
+        // Per joint: the last tick's velocity and acceleration.
+        let (mut previous, mut motion, mut flips) = (problem.robot().home(), [(0.0, 0.0); 7], 0);
+        let summary = track(
+            &problem,
+            &mut dls,
+            path,
+            &problem.robot().home(),
+            &TrackingOptions::default(),
+            |record| {
+                let mut flipped = false;
+                for (j, (v, a)) in motion.iter_mut().enumerate() {
+                    let u = (record.state.q[j] - previous.q[j]) / ts;
+                    let acceleration = (u - *v) / ts;
+                    flipped |= (acceleration - *a).abs() >= 1.9 * limits.joint[j];
+                    (*v, *a) = (u, acceleration);
+                }
+                if flipped && record.t >= 2.0 {
+                    flips += 1;
+                }
+                previous = record.state;
+            },
+        )
+        .unwrap();
+        let settled = summary.metrics.settled.mean_position_error;
+        println!(
+            "{name}: settled mean {:.3} mm, {flips} flips",
+            settled * 1e3
+        );
         assert!(settled <= 1e-3, "{name}: settled mean {settled} m");
+        assert!(
+            flips <= 5,
+            "{name}: {flips} settled ticks with an acceleration flip"
+        );
     }
 }
 
