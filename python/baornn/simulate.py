@@ -152,6 +152,7 @@ def save_recording(run, path: Path, obstacles) -> Path:
               "torque_ratio_max": run.torque_ratio.max(axis=1)}
     if run.wheel_slip.size:
         series["slip/left"], series["slip/right"] = run.wheel_slip[:, 0], run.wheel_slip[:, 1]
+        series["wheel_load/left"], series["wheel_load/right"] = run.wheel_load.T
     for name, values in series.items():
         rec.send_columns(f"plots/physics/{name}", indexes=index,
                          columns=rr.Scalars.columns(scalars=np.asarray(values, float)))

@@ -187,12 +187,12 @@ def _physics_failures(m):
 
 
 # At the defaults (the iiwa14's joints at what their drives can give, 2 m/s² on the wheels,
-# servos following the sampled motion), 5 s on the circle: DLS settles at 0.019 mm with some
-# joint at its torque limit 0.94 % of the time, PSO at 1.2 mm with 0.46 %; BAORNN at 4.1 mm
-# but 3.7 % (18-54 % on the 20 s paths with 40 rad/s² on every joint). Strict: a pass is
+# servos following the sampled motion), 5 s on the circle: DLS settles at 0.22 mm with some
+# joint at its torque limit 0.16 % of the time, PSO at 1.2 mm with 0.38 %; BAORNN at 4.7 mm
+# but 4.2 % (18-54 % on the 20 s paths with 40 rad/s² on every joint). Strict: a pass is
 # reported, so that the mark goes when it holds.
 _NOT_YET = pytest.mark.xfail(
-    strict=True, reason="issue 21: BAORNN's torques reach their limits 3.7 % of the time")
+    strict=True, reason="issue 21: BAORNN's torques reach their limits 4.2 % of the time")
 
 
 @pytest.mark.parametrize("solver", [
@@ -212,15 +212,13 @@ def test_closed_loop_meets_the_must_show(circle_runs, solver):
 
 
 # `run` gives the controller the obstacles and the chassis (two capsules). At the defaults
-# neither DLS nor BAORNN touches the pillar or the floor. DLS used to, with 40 rad/s² on the
-# joints and 4 m/s² on the wheels: the cart's wheels skidded when it braked and it ran past
-# the stopping point the clearance rule had planned (link 7, 71 physics steps).
-@pytest.mark.parametrize("scenario,solver", [
-    ("pillar", "dls"),
-    ("pillar", "baornn"),
-    ("floor", "dls"),
-    ("floor", "baornn"),
-])
+# no solver touches the pillar or the floor. DLS used to, with 40 rad/s² on the joints and
+# 4 m/s² on the wheels: the cart's wheels skidded when it braked and it ran past the stopping
+# point the clearance rule had planned (link 7, 71 physics steps); and PSO did (link 4, 27
+# steps) until the threshold stopped slipping below the margin and the drive wheels were
+# sprung.
+@pytest.mark.parametrize("scenario", ["pillar", "floor"])
+@pytest.mark.parametrize("solver", ["dls", "baornn", "pso"])
 def test_no_robot_obstacle_contacts(scenario, solver):
     from baornn.scenarios import scenarios
 
@@ -282,6 +280,40 @@ def test_the_cart_rolls_where_its_wheels_say():
     assert max(tilt, tick.tilt) < np.radians(0.5) and max(ratio, tick.torque_ratio.max()) < 1
     # Within 1 cm: the servos lag their command by a few ms, the tyres sink a little.
     assert abs(x - expected) < 0.01 and abs(y) < 1e-3, (x, y, expected)
+
+
+def test_the_suspension_presses_each_drive_wheel_with_its_share():
+    # At rest, each drive wheel carries Chassis.wheel_load of the robot's weight plus its own,
+    # and the four casters the rest, each a positive share.
+    plant = sim.Plant(baornn.iiwa14())
+    plant.hold([0.0, 0.0], np.zeros(7), 0.3)
+    model = plant.model
+    weight = float(np.sum(model.body_mass)) * 9.81
+    own = sim.Chassis().wheel_mass * 9.81
+    loads = plant.wheel_loads()
+    assert loads == pytest.approx(sim.Chassis().wheel_load * weight + own, rel=0.02), loads
+    casters = weight - loads.sum()
+    assert casters > 0.5 * weight
+
+
+def test_the_drive_wheels_keep_their_load_while_the_arm_moves(circle_runs):
+    # The casters are at the chassis' corners and the drive wheels sprung, so the wheels keep
+    # traction whichever way the arm's weight moves: a drive wheel carries under 50 N at the
+    # end of 2.2 % (DLS), 7.4 % (BAORNN) and 7.0 % (PSO) of the ticks, most of them while the
+    # cart sets off. With two casters on the centre line and rigid wheels one did at 17-32 %
+    # of them (57 % for PSO by the pillar), skidded when the cart braked, and the cart ran
+    # off its path.
+    for solver, run in circle_runs.items():
+        unloaded = float(np.mean(run.wheel_load.min(axis=1) < 50.0))
+        assert unloaded <= 0.1, (solver, unloaded)
+        assert run.metrics()["min_wheel_load"] == run.wheel_load.min()
+
+
+def test_bad_chassis_suspension_is_named():
+    for field, value in (("wheel_load", 0.6), ("suspension_stiffness", 0.0),
+                         ("suspension_travel", float("nan")), ("caster_track", -0.1)):
+        with pytest.raises(ValueError, match=field):
+            sim.Plant(baornn.iiwa14(), chassis=sim.Chassis(**{field: value}))
 
 
 def test_run_rejects_bad_input():

@@ -8,9 +8,15 @@ is at height r (the cart's wheel radius) under the base frame's reference point 
 taken to be on the ground the same way (its own base geometry is not simulated: the chassis
 below replaces it).
 
-- `diff_drive`: a free-jointed chassis (a box of `Chassis.mass`), two driven wheels (hinges
-  with velocity servos, torque-limited, on friction) and two frictionless spherical casters,
-  one ahead of the axle and one behind. The cart can roll, skid, slip sideways, rock and tip.
+- `diff_drive`: a free-jointed chassis (a box of `Chassis.mass`) on four frictionless
+  spherical casters at its corners, and two driven wheels (hinges with velocity servos,
+  torque-limited, on friction) on sprung suspensions that press them onto the ground with
+  a set share of the robot's weight. The cart can roll, skid, slip sideways, rock and tip.
+  Why the springs: a rigid cart on four or more points stands on three of them, and as the
+  arm's weight moves it rocks between them; with the casters on the centre line (an earlier
+  layout) one drive wheel carried under 50 N for 17-57 % of the time, skidded when the cart
+  braked, and the cart ran off the path the controller had planned (into the pillar of the
+  clearance scenario). Drive units of wheeled robots are sprung for the same reason.
 - `omni`: the base moves on planar joints (slide x, slide y, hinge yaw) with velocity servos;
   the body-velocity command (vx, vy, omega) is turned into the world frame every physics
   step. Nothing touches the ground.
@@ -23,7 +29,7 @@ below replaces it).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -43,7 +49,12 @@ class Chassis:
     wheel_torque: the motor torque limit of each wheel. wheel_gain: its velocity servo gain (80 N m s/rad:
     a time constant of about 7 ms on the loaded cart).
     friction: wheel-ground sliding friction coefficient. caster_radius and caster_offset:
-    the casters, ahead of and behind the axle centre by caster_offset. base_gain,
+    the four casters, ahead of and behind the axle centre by caster_offset; caster_track:
+    the distance between the left and right ones (None: the chassis width less a caster
+    diameter). wheel_load: the share of the robot's weight each drive wheel's suspension
+    presses it down with at its nominal height (the rest is on the casters);
+    suspension_stiffness (N/m) and suspension_travel (m, each way) of that spring; it is
+    damped critically for the wheel's mass. base_gain,
     base_force, base_torque: the omnidirectional base's velocity servos (N s/m, N, N m);
     a rail carriage's servo has base_gain and base_force.
     """
@@ -60,6 +71,10 @@ class Chassis:
     friction: float = 1.0
     caster_radius: float = 0.05
     caster_offset: float = 0.28
+    caster_track: float | None = None
+    wheel_load: float = 0.15
+    suspension_stiffness: float = 20000.0
+    suspension_travel: float = 0.001
     base_gain: float = 5000.0
     base_force: float = 1000.0
     base_torque: float = 300.0
@@ -82,6 +97,7 @@ class BaseParts:
     contact_geoms: list[str]  # wheels and casters: their bottoms measure the lift
     contact_radii: list[float]
     planar_joints: list[str]  # omni: slide x, slide y, hinge yaw; rail: the slide
+    suspensions: list[str] = field(default_factory=list)  # the drive wheels' slide joints
 
 
 def _box_inertia(mass, size):
@@ -177,11 +193,19 @@ def add_base(spec, robot, chassis: Chassis, state) -> BaseParts:
     body.add_geom(name="chassis", type=mujoco.mjtGeom.mjGEOM_BOX, size=half, pos=centre,
                   contype=BASE, conaffinity=hits(BASE), density=0, rgba=[0.3, 0.3, 0.35, 1],
                   solref=list(GROUND_SOLREF))
-    wheels, wheel_bodies, geoms, radii = [], [], [], []
+    _check_suspension(chassis)
+    wheels, wheel_bodies, geoms, radii, suspensions = [], [], [], [], []
     # The cylinder's axis is its local z; turned onto y (the axle) by 90 degrees about x.
     turn = [math.cos(math.pi / 4), math.sin(math.pi / 4), 0, 0]
     for side, sign in (("left", 1.0), ("right", -1.0)):
         wb = body.add_body(name=f"wheel_{side}", pos=[-d, sign * R, r])
+        # Positive is up; the spring's rest point is set once the model's weight is known
+        # (`set_suspension_preload`), critically damped for the wheel alone.
+        k, travel = chassis.suspension_stiffness, chassis.suspension_travel
+        wb.add_joint(name=f"wheel_{side}_suspension", type=mujoco.mjtJoint.mjJNT_SLIDE,
+                     axis=[0, 0, 1], stiffness=k, damping=2 * math.sqrt(k * chassis.wheel_mass),
+                     range=[-travel, travel], limited=mujoco.mjtLimited.mjLIMITED_TRUE)
+        suspensions.append(f"wheel_{side}_suspension")
         # Both axes +y: a positive speed rolls the cart forward, as baornn counts it.
         wb.add_joint(name=f"wheel_{side}_joint", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0])
         wb.add_geom(name=f"wheel_{side}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, quat=turn,
@@ -194,13 +218,41 @@ def add_base(spec, robot, chassis: Chassis, state) -> BaseParts:
         geoms.append(f"wheel_{side}")
         radii.append(r)
     rc = chassis.caster_radius
-    for name, dx in (("caster_front", chassis.caster_offset), ("caster_back", -chassis.caster_offset)):
+    track = chassis.caster_track if chassis.caster_track is not None else 2 * (half[1] - rc)
+    if not (math.isfinite(track) and track >= 0):
+        raise ValueError(f"caster_track: expected a distance >= 0 m, got {track} (the chassis "
+                         f"is {2 * half[1]} m wide)")
+    corners = [(f"caster_{end}_{side}", sx * chassis.caster_offset, sy * track / 2)
+               for end, sx in (("front", 1.0), ("back", -1.0))
+               for side, sy in (("left", 1.0), ("right", -1.0))]
+    for name, dx, dy in corners:
         # condim 1: a frictionless contact, the ideal swivel caster; the priority makes the
         # caster's condim (not the ground's) the contact's.
-        body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_SPHERE, pos=[-d + dx, 0, rc],
+        body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_SPHERE, pos=[-d + dx, dy, rc],
                       size=[rc, 0, 0], mass=0.5, condim=1, priority=1, contype=WHEEL,
                       conaffinity=hits(WHEEL), solref=list(GROUND_SOLREF),
                       rgba=[0.5, 0.5, 0.5, 1])
         geoms.append(name)
         radii.append(rc)
-    return BaseParts(kind, body, wheels, wheel_bodies, geoms, radii, [])
+    return BaseParts(kind, body, wheels, wheel_bodies, geoms, radii, [], suspensions)
+
+
+def _check_suspension(chassis: Chassis) -> None:
+    checks = (("wheel_load", chassis.wheel_load, 0.0, 0.5),
+              ("suspension_stiffness", chassis.suspension_stiffness, 0.0, math.inf),
+              ("suspension_travel", chassis.suspension_travel, 0.0, math.inf))
+    for name, value, low, high in checks:
+        if not (math.isfinite(value) and low < value < high):
+            raise ValueError(f"Chassis.{name}: expected a value in ({low}, {high}), got {value}")
+
+
+def set_suspension_preload(model, chassis: Chassis, suspensions: list[str]) -> None:
+    """Sets each drive wheel's spring so that at its nominal height (joint at 0) it presses
+    the wheel down with `chassis.wheel_load` of the compiled `model`'s weight."""
+    if not suspensions:
+        return
+    weight = float(np.sum(model.body_mass)) * float(np.linalg.norm(model.opt.gravity))
+    for name in suspensions:
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        # Passive force -k (q - q_spring): at q = 0 it is k q_spring, downwards for q_spring < 0.
+        model.qpos_spring[model.jnt_qposadr[j]] = -chassis.wheel_load * weight / model.jnt_stiffness[j]

@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from . import _urdf
-from .base import GROUND_SOLREF, BaseParts, Chassis, add_base
+from .base import GROUND_SOLREF, BaseParts, Chassis, add_base, set_suspension_preload
 from .contacts import ARM, BASE, GROUND, HELD_BASE, hits
 from .obstacles import add_obstacle, quat_of
 
@@ -249,6 +249,7 @@ def build(robot, state=None, obstacles=(), arm_mode: str = "velocity", physics_d
         a.forcerange = [-limit, limit]
 
     model = spec.compile()
+    set_suspension_preload(model, chassis, parts.suspensions)
     aid = lambda n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
     jid = lambda n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)
     gid = lambda n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n)

@@ -211,6 +211,23 @@ class Plant:
         mujoco.mj_forward(model, data)
         return out
 
+    def wheel_loads(self) -> np.ndarray:
+        """The ground's normal force on each driven wheel (left, right), N: what its traction
+        is the friction coefficient times; zeros(0) without wheels."""
+        sim, data = self.sim, self.data
+        if sim.base != "diff_drive":
+            return np.zeros(0)
+        wheels = [int(g) for g in sim.contact_geoms[:2]]
+        loads = np.zeros(2)
+        force = np.zeros(6)
+        for i in range(data.ncon):
+            c = data.contact[i]
+            for side, geom in enumerate(wheels):
+                if geom in (c.geom1, c.geom2):
+                    mujoco.mj_contactForce(sim.model, data, i, force)
+                    loads[side] += force[0]
+        return loads
+
     def slip(self) -> tuple[np.ndarray, float]:
         """Wheel slip (left, right: rim speed minus the wheel centre's ground speed along the
         heading, m/s) and the axle centre's lateral speed (m/s); zeros without wheels."""

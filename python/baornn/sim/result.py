@@ -31,7 +31,8 @@ class SimRun:
     the tick, (n, m)), saturated_steps (physics steps within the tick with the torque at its
     limit, (n, m) int), effort (limits, (m,)), wheel_slip ((n, 2) m/s: wheel rim speed minus
     the ground speed of the wheel centre along the heading; differential drive), lateral_speed
-    ((n,) m/s: the axle centre's speed across the heading), tilt ((n,) rad: largest angle of
+    ((n,) m/s: the axle centre's speed across the heading), wheel_load ((n, 2) N: the
+    ground's normal force on each driven wheel at the end of the tick), tilt ((n,) rad: largest angle of
     the chassis' z axis from the vertical within the tick), wheel_lift ((n,) m: the largest
     gap under a wheel or caster within the tick), contact_steps ((n,) int: physics steps with
     a robot-obstacle contact), contact_depth ((n,) m: deepest such contact), contact_pairs
@@ -65,6 +66,7 @@ class SimRun:
     effort: np.ndarray
     wheel_slip: np.ndarray
     lateral_speed: np.ndarray
+    wheel_load: np.ndarray
     tilt: np.ndarray
     wheel_lift: np.ndarray
     contact_steps: np.ndarray
@@ -126,7 +128,8 @@ class SimRun:
         """`baornn.Run.metrics`'s figures (mean_g, mean_ex/ey/ez, max_g, rms_g, their
         settled_ forms over t >= settle, evaluations_per_tick, max_evaluations, wall_time,
         wall_time_per_tick) and the physics ones: max_tilt_deg, tipped (tilt past 45 deg),
-        max_wheel_lift, max_slip, max_lateral_speed, torque_saturation (the largest share of
+        max_wheel_lift, max_slip, max_lateral_speed, min_wheel_load (N, the least a driven
+        wheel was pressed onto the ground at a tick's end), torque_saturation (the largest share of
         physics steps any joint spent at its torque limit), max_torque_ratio, contact_steps,
         max_contact_depth, mean_solve_time, max_solve_time, stalled_after_settle (ticks with
         status "stalled" at t >= settle), ticks, completed (the run reached its end)."""
@@ -159,6 +162,8 @@ class SimRun:
         out["max_slip"] = float(np.abs(self.wheel_slip).max()) if self.wheel_slip.size else 0.0
         out["max_lateral_speed"] = (float(np.abs(self.lateral_speed).max())
                                     if self.lateral_speed.size else 0.0)
+        out["min_wheel_load"] = (float(self.wheel_load.min()) if self.wheel_load.size
+                                 else float("nan"))
         out["torque_saturation"] = (float(self.saturated_steps.sum(axis=0).max() / steps)
                                     if self.saturated_steps.size else 0.0)
         out["max_torque_ratio"] = (float(self.torque_ratio.max())

@@ -70,8 +70,8 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
     rec = {key: [] for key in (
         "t", "states", "tip", "reference", "tip_rotation", "rotation_error", "joint_velocities",
         "base_command", "status", "evaluations", "clearance", "commanded", "velocities",
-        "torque", "ratio", "saturated", "slip", "lateral", "tilt", "lift", "contact_steps",
-        "contact_depth", "solve_time")}
+        "torque", "ratio", "saturated", "slip", "lateral", "wheel_load", "tilt", "lift",
+        "contact_steps", "contact_depth", "solve_time")}
     pairs: dict = {}
     error_message = None
     for k in range(n):
@@ -121,6 +121,7 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
         slip, lateral = plant.slip()
         rec["slip"].append(slip)
         rec["lateral"].append(lateral)
+        rec["wheel_load"].append(plant.wheel_loads())
         rec["tilt"].append(tick.tilt)
         rec["lift"].append(tick.wheel_lift)
         rec["contact_steps"].append(tick.contact_steps)
@@ -144,7 +145,10 @@ def run(robot, trajectory, duration: float = 20.0, solver: str = "baornn", ts: f
         joint_torque=a("torque", (m,)), torque_ratio=a("ratio", (m,)),
         saturated_steps=np.array(rec["saturated"], dtype=int).reshape(-1, m), effort=sim.effort,
         wheel_slip=a("slip", (2,)) if sim.base == "diff_drive" else np.zeros((len(rec["t"]), 0)),
-        lateral_speed=a("lateral", ()), tilt=a("tilt", ()), wheel_lift=a("lift", ()),
+        lateral_speed=a("lateral", ()),
+        wheel_load=(a("wheel_load", (2,)) if sim.base == "diff_drive"
+                    else np.zeros((len(rec["t"]), 0))),
+        tilt=a("tilt", ()), wheel_lift=a("lift", ()),
         contact_steps=np.array(rec["contact_steps"], dtype=int),
         contact_depth=a("contact_depth", ()), contact_pairs=pairs,
         solve_time=a("solve_time", ()), physics_dt=physics_dt, arm_mode=sim.arm_mode,
