@@ -142,7 +142,7 @@ def test_rail_base_tracks_the_paper_circle():
     # (1, 0, 1) m, radius 0.5 m, needs the carriage to travel. Measured: settled mean g
     # 1.1e-6 m with DLS (seed 1; max 1.9e-6 m), the carriage over x in [-0.16, 0.82] m at up
     # to v_max. Without acceleration limits: at the defaults (the iiwa14's joints at what
-    # their drives give, 2 m/s² on the carriage) it settles at 3.8 mm (max 11.8 mm).
+    # their drives give, 2 m/s² on the carriage) it settles at 0.38 mm (max 0.5 mm).
     robot = baornn.iiwa14(base=baornn.RailBase(v_max=0.5))
     circle = baornn.paper_trajectories()["circle"]
     run = baornn.track(robot, circle, solver="dls", seed=1, joint_acceleration=float("inf"),

@@ -454,7 +454,7 @@ def test_simulate_command_usage_errors(capsys):
 def test_servos_following_the_samples_track_closer():
     # The servos follow StepResult.sample(t) at the physics rate with its accelerations as
     # inertial feed-forward (the default), or hold the tick's mean velocity. Measured on the
-    # circle at the defaults, settled over 2-3 s: 0.019 mm against 4.6 mm.
+    # circle at the defaults, settled over 2-3 s: 0.22 mm against 7.9 mm.
     robot = baornn.iiwa14()
     circle = baornn.paper_trajectories()["circle"]
     err = {}

@@ -78,7 +78,8 @@ def write(rows, out: Path, config: dict) -> list[Path]:
         "Built-in iiwa14 on the default simulated cart (70 kg, `baornn.sim.Chassis()`), "
         f"velocity arm mode, physics {config['physics_dt']:g} s, Ts = {config['ts']:g} s, "
         f"{config['duration']:g} s per run, seed 0, settling window {config['settle']:g} s; "
-        "each solver at its defaults (joint_acceleration=40, wheel_acceleration=40), "
+        "each solver at its defaults (the iiwa14's joints at what their drives can give, "
+        "`mm_kinematics::IIWA14_MAX_ACCELERATION`; wheels 20 rad/s²), "
         "\"unlimited\" (the defaults with both inf) and at preset \"paper\".\n"
         f"Command: `{config['command']}`\n\n" + markdown(rows) + "\n")
     js = out / "physics.json"
