@@ -552,8 +552,11 @@ fn limit_push(q: f64, lower: f64, upper: f64) -> f64 {
     }
 }
 
-/// How far [`valued_columns`] leans from the following state's sensitivity towards the
-/// stopping state's (0: the following state's own, 1: the stopping state's).
+/// Under acceleration limits DLS scales each column by how far the point its error is
+/// measured at moves per unit of step; for a moving target the scale leans this share of
+/// the way from the following state's sensitivity, 1 + |u − u_f|/(a·Ts), towards the
+/// stopping state's, 1 + |u|/(a·Ts) (0: the following state's own, 1: the stopping
+/// state's; the measured sweep is in the module's source, `valued_columns`).
 pub const STOPPING_SHARE: f64 = 0.25;
 
 /// Scales the columns by how far the point the error is measured at moves per unit of step.
