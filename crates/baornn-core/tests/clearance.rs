@@ -161,6 +161,13 @@ fn pillar_constraint(robot: &MobileManipulator<7>) -> ClearanceConstraint {
 
 /// Runs `solver` along the paper's circle; returns (settled mean error, smallest clearance
 /// to the pillar over the run, measured with the pillar's constraint).
+/// The iiwa14 at the Python settings' default limits, kept clear of the pillar.
+fn pillar_at_the_default_limits() -> TrackingProblem<7> {
+    let free = iiwa14_at_the_default_limits();
+    let pillar = pillar_constraint(free.robot());
+    free.with_clearance(pillar).unwrap()
+}
+
 fn pillar_run(
     problem: &TrackingProblem<7>,
     measure: &TrackingProblem<7>,
@@ -200,17 +207,7 @@ fn a_pillar_the_unconstrained_arm_runs_through_keeps_its_margin() {
                     )
                     .unwrap(),
                 ),
-                "pso" => Box::new(
-                    Pso::<7, 8>::new(
-                        PsoParams {
-                            swarm_size: Some(8),
-                            max_iterations: Some(4),
-                            ..PsoParams::default()
-                        },
-                        1,
-                    )
-                    .unwrap(),
-                ),
+                "pso" => Box::new(small_pso(1)),
                 _ => Box::new(Dls::<7>::new(DlsParams::default()).unwrap()),
             }
         };
@@ -284,16 +281,13 @@ fn dls_with_the_velocity_damper_goes_round_the_pillar() {
 /// Under acceleration limits a state is admitted only if the way to its stopping state is
 /// clear too (`TrackingProblem::braking_state`: the next three ticks of braking and a
 /// quarter, half and three quarters of the braking time). DLS on the paper circle with the
-/// pillar at the Python settings' defaults for the iiwa14: 49.6 mm at the closest (the way
+/// pillar at the Python settings' defaults for the iiwa14: 50.0 mm at the closest (the way
 /// between the states tested is not, hence the 1 mm allowance); with the stopping state
-/// alone tested it came within 29.3 mm.
+/// alone tested it came within 29.3 mm (measured before the start braked along the cart's
+/// path; it was 49.6 mm with the way tested then).
 #[test]
 fn the_way_to_a_stop_keeps_the_margin_under_acceleration_limits() {
-    let free = iiwa14_at_the_default_limits();
-    let constrained = free
-        .clone()
-        .with_clearance(pillar_constraint(free.robot()))
-        .unwrap();
+    let constrained = pillar_at_the_default_limits();
     let mut dls = Dls::<7>::new(DlsParams::default()).unwrap();
     let (error, kept) = pillar_run(&constrained, &constrained, &mut dls);
     println!("settled error {error:.4} m, min clearance {kept:.4} m (margin {MARGIN})");
@@ -340,20 +334,8 @@ fn braking_states_run_from_the_state_to_the_stopping_state() {
 /// threshold kept, 47.6 mm with only the braking changed, 50.0 mm with both.
 #[test]
 fn the_threshold_does_not_slip_below_the_margin_under_acceleration_limits() {
-    let free = iiwa14_at_the_default_limits();
-    let constrained = free
-        .clone()
-        .with_clearance(pillar_constraint(free.robot()))
-        .unwrap();
-    let mut pso = Pso::<7, 8>::new(
-        PsoParams {
-            swarm_size: Some(8),
-            max_iterations: Some(4),
-            ..PsoParams::default()
-        },
-        1,
-    )
-    .unwrap();
+    let constrained = pillar_at_the_default_limits();
+    let mut pso = small_pso(1);
     let (error, kept) = pillar_run(&constrained, &constrained, &mut pso);
     println!("settled error {error:.4} m, min clearance {kept:.4} m (margin {MARGIN})");
     assert!(kept >= MARGIN - 1e-3, "came within {kept} m");
