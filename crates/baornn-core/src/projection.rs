@@ -182,11 +182,15 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
         };
         if set.accelerated {
             let mut start = *from;
-            set.start_command = set.project(&mut start);
-            if let Some(values) = set.braking_values() {
-                let (pose, command) = problem.robot().base().integrate(from.cart, values, ts);
-                (start.cart, set.start_command) = (pose, command);
-            }
+            set.start_command = match set.braking_values() {
+                Some(values) => {
+                    set.clamp_joints(&mut start);
+                    let (pose, command) = problem.robot().base().integrate(from.cart, values, ts);
+                    start.cart = pose;
+                    command
+                }
+                None => set.project(&mut start),
+            };
             set.start = start;
         }
         // `with_clearance` checked that the model fits the robot, so this cannot fail; were
@@ -232,6 +236,21 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
             0.0
         };
         Some(values.map(|v| v * keep))
+    }
+
+    /// The joint part of [`project`](Constraint::project): each joint into this tick's box.
+    #[inline]
+    fn clamp_joints(&self, state: &mut RobotState<N>) {
+        let dof = self.problem.robot().dof();
+        for ((q, lo), hi) in state.q[..dof]
+            .iter_mut()
+            .zip(&self.lower[..dof])
+            .zip(&self.upper[..dof])
+        {
+            // The bounds are ordered and not NaN (see `with_velocity`); the clamp that cannot
+            // panic keeps it so whatever a future change does to them.
+            *q = mm_kinematics::math::clamp_unordered(*q, *lo, *hi);
+        }
     }
 
     /// Whether the problem has acceleration limits.
@@ -472,16 +491,7 @@ impl<'a, const N: usize, O> FeasibleSet<'a, N, O> {
 impl<const N: usize, O> Constraint<N> for FeasibleSet<'_, N, O> {
     #[inline]
     fn project(&self, state: &mut RobotState<N>) -> BaseCommand {
-        let dof = self.problem.robot().dof();
-        for ((q, lo), hi) in state.q[..dof]
-            .iter_mut()
-            .zip(&self.lower[..dof])
-            .zip(&self.upper[..dof])
-        {
-            // The bounds are ordered and not NaN (see `with_velocity`); the clamp that cannot
-            // panic keeps it so whatever a future change does to them.
-            *q = mm_kinematics::math::clamp_unordered(*q, *lo, *hi);
-        }
+        self.clamp_joints(state);
         let base = self.problem.robot().base();
         let (pose, command) = if self.accelerated {
             base.project_limited(
