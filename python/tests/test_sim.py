@@ -393,14 +393,15 @@ def test_rail_carriage_drives_along_its_heading():
     # limit cycle (vx, vy +-1 m/s, settled max 35 mm); the default 4 m/s² on its body
     # velocity ends it.
     "omni",
-    # TIAGo: the DLS stops 59-68 mm short from t = 0.3 s on (settled max 65 mm at the
-    # current defaults), every command ~0 (kinematically
-    # it creeps on, to 11 mm at 1 s). From the exact home state (torso and arm_1 on their
-    # lower limits) the DLS turns the base at 4.4 rad/s; from the measured state (the torso
-    # 0.3 mm above its limit) at 0.045: the whole-step scale of a joint a hair inside its
-    # bound. Fixing only such joints (a near-bound active set) did not move TIAGo (52.9 mm).
+    # TIAGo: the DLS wanders 47-81 mm off until t = 0.8 s and reaches the step only at
+    # 1.0 s (0.1 mm; settled max over 0.5-1 s 77 mm), where kinematically it is there at
+    # 0.4 s. It used to stop 59-68 mm short: from the exact home state (torso and arm_1 on
+    # their lower limits) the DLS turns the base at 4.4 rad/s; from the measured state (the
+    # torso 0.3 mm above its limit) at 0.045, the whole-step scale of a joint a hair inside
+    # its bound.
     pytest.param("tiago", marks=pytest.mark.xfail(
-        strict=True, reason="issue 21: the DLS stops short on the simulated TIAGo")),
+        strict=True, reason="issue 21: the DLS reaches the step on the simulated TIAGo only "
+                            "after 1 s")),
 ])
 def test_every_base_kind_runs_closed_loop(name):
     robot = _robots()[name]
