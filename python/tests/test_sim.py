@@ -68,6 +68,11 @@ def test_builtin_iiwa14_carries_the_drake_dynamics():
     assert m.body_mass[chassis] == 70.0
 
 
+def defaults_uncapped():
+    # IIWA14_MAX_ACCELERATION (mm_kinematics), before the 40 rad/s² cap.
+    return np.array([22.0, 15.9, 25.4, 20.9, 214.7, 78.5, 4344.3])
+
+
 def test_default_joint_accelerations_are_what_the_drives_can_give():
     # The built-in iiwa14's default limits are IIWA14_MAX_ACCELERATION (rounded down to 0.1),
     # capped at 40 rad/s²: derived here again from the Drake URDF's efforts and inertials.
@@ -77,6 +82,13 @@ def test_default_joint_accelerations_are_what_the_drives_can_give():
     expected = np.minimum(40.0, derived)
     assert (defaults <= expected + 1e-12).all() and (expected - defaults < 0.1).all(), (
         defaults, derived)
+    # BAORNN's ticks use the whole box, where the servo's profile peaks at (1 + √2) times
+    # it: its joints get 0.7 of what the drives give (baornn_core::BAORNN_DRIVE_SHARE).
+    for solver in ("pso", "baornn"):
+        got = np.asarray(baornn.Controller(baornn.iiwa14(), solver=solver)
+                         .params["joint_acceleration"])
+        share = 0.7 if solver == "baornn" else 1.0
+        np.testing.assert_allclose(got, np.minimum(40.0, share * defaults_uncapped()), rtol=1e-12)
     # All joints at their limits at once, the worst signs, plus gravity: within 75 % of every
     # effort limit on 200 other configurations (seed 1; measured 64.5 %, 116 % with 40 rad/s²
     # on every joint).
@@ -186,20 +198,11 @@ def _physics_failures(m):
     return out
 
 
-# At the defaults (the iiwa14's joints at what their drives can give, 2 m/s² on the wheels,
-# servos following the sampled motion), 5 s on the circle: DLS settles at 0.22 mm with some
-# joint at its torque limit 0.16 % of the time, PSO at 1.2 mm with 0.38 %; BAORNN at 4.7 mm
-# but 4.2 % (18-54 % on the 20 s paths with 40 rad/s² on every joint). Strict: a pass is
-# reported, so that the mark goes when it holds.
-_NOT_YET = pytest.mark.xfail(
-    strict=True, reason="issue 21: BAORNN's torques reach their limits 4.2 % of the time")
-
-
-@pytest.mark.parametrize("solver", [
-    "dls",
-    pytest.param("baornn", marks=_NOT_YET),
-    "pso",
-])
+# At the defaults (the iiwa14's joints at what their drives can give, BAORNN's at 0.7 of it;
+# 2 m/s² on the wheels; servos following the sampled motion), 5 s on the circle: DLS settles
+# at 0.22 mm with some joint at its torque limit 0.16 % of the time, PSO at 1.2 mm with
+# 0.38 %, BAORNN at 5.9 mm with 0.56 % (4.7 mm but 4.2 % at the others' limits).
+@pytest.mark.parametrize("solver", ["dls", "baornn", "pso"])
 def test_closed_loop_meets_the_must_show(circle_runs, solver):
     m = circle_runs[solver].metrics(SETTLE)
     failures = _physics_failures(m)

@@ -73,6 +73,20 @@ impl IterationScaling {
     }
 }
 
+/// The share of a joint's drive-derived acceleration limit the default settings give
+/// BAORNN, against 1 for DLS and PSO (the Python defaults; for the built-in iiwa14,
+/// `IIWA14_MAX_ACCELERATION` scaled by it, capped at 40 rad/s² as for the others).
+///
+/// Why: the servo that follows a tick's motion ([`TickOutcome::sample`](crate::TickOutcome::sample))
+/// needs (1 + √2) times the tick's acceleration at its peak, and BAORNN's ticks often use the
+/// whole acceleration box, where DLS's and PSO's rarely do. In MuJoCo (20 s, the paper
+/// paths) BAORNN at the others' limits had a joint at its torque limit 1.2-4.5 % of the
+/// time; at this share 0.14-0.18 % (seeds 1-3: at most 0.40 %), tracking at 7.6-9.2 mm
+/// instead of 7.1-9.5 mm. The limits derived at share 0.5 of the drive times this are
+/// 0.35 ≈ 0.85/(1 + √2): the profile's peak within 85 % of what the drive gives after
+/// gravity. The same share for every solver left DLS at 3.1 mm on the rectangle.
+pub const BAORNN_DRIVE_SHARE: f64 = 0.7;
+
 /// Parameters of [`Baornn`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BaornnParams {

@@ -67,7 +67,7 @@ pub mod tick;
 pub mod tracking;
 pub mod trajectory;
 
-pub use baornn::{Baornn, BaornnParams, IterationScaling, StepRule};
+pub use baornn::{Baornn, BaornnParams, IterationScaling, StepRule, BAORNN_DRIVE_SHARE};
 pub use budget::TickBudget;
 pub use clearance::{ClearanceConstraint, CLEARANCE_OBSTACLES, CLEARANCE_SHAPES};
 pub use dls::{Dls, DlsParams};

@@ -7,7 +7,7 @@ use baornn_core::{
 };
 use baornn_core::{
     Baornn, BaornnParams, CoreError, Dls, DlsParams, IterationScaling, OrientationMode, Pso,
-    PsoParams, StepRule, TaskObjective, TrackingProblem, TrackingSolver,
+    PsoParams, StepRule, TaskObjective, TrackingProblem, TrackingSolver, BAORNN_DRIVE_SHARE,
 };
 use mm_kinematics::{
     Base, BaseCommand, BodyVelocity, MobileManipulator, WheelSpeeds, IIWA14_MAX_ACCELERATION,
@@ -715,14 +715,19 @@ impl SolverConfig {
     /// Fills the acceleration limits not given with the defaults for `robot`
     /// ([`AccelerationLimits::default_for`], the built-in iiwa14's joints
     /// [`capped`](AccelerationLimits::capped) at what their drives can give,
-    /// [`IIWA14_MAX_ACCELERATION`]): executable commands unless asked otherwise.
+    /// [`IIWA14_MAX_ACCELERATION`], for BAORNN [`BAORNN_DRIVE_SHARE`] of it): executable
+    /// commands unless asked otherwise.
     /// `preset="paper"` keeps the paper's constraint set, which has none.
     pub(crate) fn with_default_limits(mut self, py_robot: &PyMobileManipulator) -> Self {
         if self.preset.is_none() {
             let robot = &py_robot.inner;
             let mut defaults = AccelerationLimits::<CAPACITY>::default_for(robot.base());
             if py_robot.is_builtin_iiwa14() {
-                defaults = defaults.capped(&IIWA14_MAX_ACCELERATION);
+                let share = match self.kind {
+                    SolverKind::Baornn => BAORNN_DRIVE_SHARE,
+                    _ => 1.0,
+                };
+                defaults = defaults.capped(&IIWA14_MAX_ACCELERATION.map(|c| c * share));
             }
             self.joint_acceleration
                 .get_or_insert_with(|| defaults.joint[..robot.dof()].to_vec());
