@@ -493,6 +493,17 @@ impl<const N: usize, O> TrackingProblem<N, O> {
     /// and how long the base takes to stop from them (its fastest wheel's, body entry's or
     /// carriage's time, [`peak_rate`]).
     fn base_braking(&self, from: &RobotState<N>, state: &RobotState<N>) -> Option<([f64; 3], f64)> {
+        let (values, n, wheel) = self.limited_base_values(from, state)?;
+        Some((values, peak_rate(self.robot.base(), &values, n) / wheel))
+    }
+
+    /// For a moving base under a finite limit, the command values between `from` and `state`
+    /// (the first `n` used) and the limit: what the base's braking is computed from.
+    fn limited_base_values(
+        &self,
+        from: &RobotState<N>,
+        state: &RobotState<N>,
+    ) -> Option<([f64; 3], usize, f64)> {
         let limits = self.acceleration.as_ref()?;
         let base = self.robot.base();
         if !(base.moves() && limits.wheel < f64::INFINITY) {
@@ -501,7 +512,7 @@ impl<const N: usize, O> TrackingProblem<N, O> {
         let (values, n) = base
             .command_between(from.cart, state.cart, self.ts)
             .values();
-        Some((values, peak_rate(base, &values, n) / limits.wheel))
+        Some((values, n, limits.wheel))
     }
 
     /// The velocity (joints, then the base command's values as
@@ -571,13 +582,10 @@ impl<const N: usize, O> TrackingProblem<N, O> {
                 out.q[j] = (state.q[j] + u * u.abs() / (2.0 * a)).clamp(joint.lower, joint.upper);
             }
         }
-        let base = self.robot.base();
-        if base.moves() && limits.wheel < f64::INFINITY {
-            let (values, n) = base
-                .command_between(from.cart, state.cart, self.ts)
-                .values();
+        if let Some((values, n, wheel)) = self.limited_base_values(from, state) {
+            let base = self.robot.base();
             let relative: [f64; 3] = core::array::from_fn(|i| values[i] - reference[i]);
-            let half = 0.5 * peak_rate(base, &relative, n) / limits.wheel;
+            let half = 0.5 * peak_rate(base, &relative, n) / wheel;
             if half > 0.0 {
                 let moved = base.integrate(state.cart, values, half).0;
                 let followed = base.integrate(state.cart, *reference, half).0;

@@ -210,18 +210,12 @@ impl<'a, const N: usize, O: Objective<N>> TickContext<'a, N, O> {
         }
     }
 
-    /// [`search_value`](Self::search_value), except that under acceleration limits a moving
-    /// target's candidates are valued where they would come back to following it
-    /// ([`following_state`](Self::following_state)) instead of where they would stop: the
-    /// value of PSO and DLS.
+    /// The objective at [`following_state`](Self::following_state): the value of PSO and DLS
+    /// ([`search_value`](Self::search_value) for a target at rest).
     #[inline]
     pub fn following_value(&self, state: &RobotState<N>) -> f64 {
-        match &self.following {
-            Some(_) => self
-                .problem
-                .value(self.target, self.current, &self.following_state(state)),
-            None => self.search_value(state),
-        }
+        self.problem
+            .value(self.target, self.current, &self.following_state(state))
     }
 
     /// [`following_value`](Self::following_value) of states given entry by entry.
